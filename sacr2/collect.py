@@ -54,7 +54,7 @@ class EpisodeCollector:
         # Staging, one row per sub-env: obs_buf[i, t] is the observation before its t-th staged
         # action (obs_buf[i, length[i]] is its current one), act_buf / rew_buf its t-th action / reward.
         n = self.num_envs
-        self._length = torch.zeros(n, dtype=torch.long)
+        self._length: list[int] = [0] * n  # plain ints: read on every step, no tensor ops
         self._cap = 0
         self._obs_buf = torch.zeros(n, 1, self.obs_dim)
         self._act_buf = torch.zeros(n, 0, self.act_dim)
@@ -77,12 +77,12 @@ class EpisodeCollector:
     @property
     def at_boundary(self) -> bool:
         """No sub-env has a half-staged episode (each has just been reset, or none has started)."""
-        return self.obs is None or bool((self._length == 0).all())
+        return self.obs is None or not any(self._length)
 
     @property
     def steps_in_episode(self) -> int:
         """Staged (not yet finished) steps, summed over the sub-envs."""
-        return int(self._length.sum())
+        return sum(self._length)
 
     # -- starting episodes ---------------------------------------------------------------------------
     def _begin(self, i: int, k: int) -> Tensor:
@@ -125,28 +125,33 @@ class EpisodeCollector:
         if tuple(actions.shape) != (n, self.act_dim):
             raise ValueError(f"actions must have shape {(n, self.act_dim)}, got {tuple(actions.shape)}")
         next_obs, reward, terminated, truncated, info = self.env.step(actions.to(self.device))
-        next_obs = torch.as_tensor(next_obs).float().cpu().reshape(n, self.obs_dim)
-        reward = torch.as_tensor(reward).float().cpu().reshape(n)
-        term = torch.as_tensor(terminated).cpu().reshape(n).bool()
-        trunc = torch.as_tensor(truncated).cpu().reshape(n).bool()
-        success = torch.as_tensor(info["success"]).cpu().reshape(n).bool()
+        next_obs = _host(next_obs, torch.float32).reshape(n, self.obs_dim)
+        reward = _host(reward, torch.float32).reshape(n)
+        ended = (_host(terminated, torch.bool) | _host(truncated, torch.bool)).reshape(n)
 
-        self._reserve(int(self._length.max()) + 1)
-        rows, t = torch.arange(n), self._length
-        self._act_buf[rows, t] = actions.detach().float().cpu()
-        self._rew_buf[rows, t] = reward
-        self._obs_buf[rows, t + 1] = next_obs
-        self._length += 1
+        lengths = self._length
+        self._reserve(max(lengths) + 1)
+        actions = _host(actions.detach(), torch.float32)
+        for i, t in enumerate(lengths):  # basic indexing: a few microseconds a row
+            self._act_buf[i, t] = actions[i]
+            self._rew_buf[i, t] = reward[i]
+            self._obs_buf[i, t + 1] = next_obs[i]
+            lengths[i] = t + 1
         self.obs = next_obs.clone()  # our own copy: sub-envs that restart overwrite their row
 
-        done = (term | trunc).nonzero().flatten().tolist()
+        if not ended.any():
+            return []
+        done = ended.nonzero().flatten().tolist()
+        term = _host(terminated, torch.bool).reshape(n)
+        trunc = _host(truncated, torch.bool).reshape(n)
+        success = _host(info["success"], torch.bool).reshape(n)
         episodes = [self._finish(i, bool(term[i]), bool(trunc[i]), bool(success[i])) for i in done]
         for i in done:  # episode numbers are handed out in sub-env order
             self._start(i)
         return episodes
 
     def _finish(self, i: int, term: bool, trunc: bool, success: bool) -> Episode:
-        T = int(self._length[i])
+        T = self._length[i]
         return Episode(
             obs=self._obs_buf[i, :T].clone(), action=self._act_buf[i, :T].clone(),
             reward=self._rew_buf[i, :T].clone(), next_obs=self._obs_buf[i, 1 : T + 1].clone(),
@@ -166,7 +171,7 @@ class EpisodeCollector:
             state["staged"] = [
                 {"obs": self._obs_buf[i, : L + 1].clone(), "action": self._act_buf[i, :L].clone(),
                  "reward": self._rew_buf[i, :L].clone()}
-                for i, L in enumerate(self._length.tolist())
+                for i, L in enumerate(self._length)
             ]
             state["obs"] = self.obs.clone()
             state["sim_state"] = _tree_cpu(base.get_state_dict())
@@ -192,7 +197,7 @@ class EpisodeCollector:
             raise ValueError(f"collector state has {state['num_envs']} sub-envs, this env has {self.num_envs}")
         self.episodes_started = int(state["episodes_started"])
         self.episode_index = [int(k) for k in state["episode_index"]]
-        self._length.zero_()
+        self._length = [0] * self.num_envs
         if not state["started"]:
             self.obs = None
             return []
@@ -226,7 +231,7 @@ class EpisodeCollector:
         """Start sub-env ``i``'s episode again and step its staged actions; True if bit-exact."""
         if not torch.equal(self._begin(i, self.episode_index[i]), self._obs_buf[i, 0]):
             return False
-        for t in range(int(self._length[i])):
+        for t in range(self._length[i]):
             obs, reward, term, trunc, _ = step_one(self.env, i, self._act_buf[i, t])
             if (term or trunc or reward != float(self._rew_buf[i, t])
                     or not torch.equal(torch.as_tensor(obs).float().cpu(), self._obs_buf[i, t + 1])):
@@ -239,6 +244,14 @@ class EpisodeCollector:
         part = _tree_map(sim_state, lambda x: x[rows].to(self.device))
         base.set_state_dict(part, env_idx=torch.tensor(env_idx, device=self.device))
         set_elapsed_steps(self.env, torch.as_tensor(elapsed)[rows], env_idx)
+
+
+def _host(x, dtype: torch.dtype) -> Tensor:
+    """``x`` as a CPU tensor of ``dtype``, without a copy when it already is one (the common case)."""
+    x = torch.as_tensor(x)
+    if x.dtype != dtype:
+        x = x.to(dtype)
+    return x if x.device.type == "cpu" else x.cpu()
 
 
 def _positional_arity(fn: Callable) -> int:

@@ -9,6 +9,7 @@ transitions -> replay; demos enter the same way through the DemoFeeder.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -73,6 +74,10 @@ class Trainer:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
         torch.set_num_threads(cfg.torch_threads)
+        # Adam's moments of parameters whose gradient stays zero (dead ReLUs) decay into the
+        # denormal range, where x86 arithmetic is ~100x slower: without this a paper run's updates
+        # slow down ~4x after the first thousands. Values under 1e-38 become zero (they are noise).
+        torch.set_flush_denormal(True)
         self.device = torch.device(cfg.device)
         self.generator = seed_everything(cfg.seed)
         algo = cfg.algo
@@ -151,7 +156,7 @@ class Trainer:
             u = torch.rand(n, self.act_dim, generator=self.generator)
             return self.act_low + (self.act_high - self.act_low) * u
         action = self.agent.act(self.collector.current_obs().to(self.device)).cpu()
-        if not torch.isfinite(action).all():  # a diverged policy: name the loss that caused it
+        if not math.isfinite(float(action.sum())):  # a diverged policy (NaN/inf anywhere makes the sum so)
             self._check_finite()
             raise DivergedError(f"the policy's action became NaN or infinite by update {self.count.updates}")
         return action

@@ -397,3 +397,22 @@ def test_cli_writes_a_file_and_reports_n(tmp_path) -> None:
     assert "planner success rate" in out.stdout and "demo length N" in out.stdout
     assert path.is_file() and len(_json(path)["episodes"]) == 3
     assert not any(tmp_path.glob("*.log")) and not (tmp_path / "outputs").exists()
+
+
+def test_parallel_runs_share_one_generated_cache(tmp_path) -> None:
+    """Two runs of a sweep starting together on one cache path: one generates, the other waits and
+    reads the same file (before the lock, both wrote the same partial file and h5py failed)."""
+    script = ("import sys; from omegaconf import OmegaConf; from sacr2.demos import obtain_demos\n"
+              f"cfg = OmegaConf.load({str(ROOT / 'conf' / 'demo' / 'planner.yaml')!r}); cfg.count = 4\n"
+              "cfg.path = sys.argv[1]\n"
+              f"task = OmegaConf.load({str(ROOT / 'conf' / 'task' / 'reach.yaml')!r})\n"
+              "print(*[d.seed for d in obtain_demos(cfg, task)])\n")
+    target = tmp_path / "shared.h5"
+    procs = [subprocess.Popen([sys.executable, "-c", script, str(target)], cwd=ROOT, text=True,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(2)]
+    outs = [p.communicate(timeout=300) for p in procs]
+    for p, (out, err) in zip(procs, outs):
+        assert p.returncode == 0, err[-2000:]
+    seeds = [out.split() for out, _ in outs]
+    assert len(seeds[0]) == 4 and seeds[0] == seeds[1]
+    assert not list(tmp_path.glob("*.partial*"))

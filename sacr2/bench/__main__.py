@@ -45,6 +45,7 @@ def run(bench, compose) -> dict:
                           "sample from sacr2.replay and update its priorities",
     }}
     start = time.perf_counter()
+    torch.set_flush_denormal(True)  # as sacr2.train.Trainer does, for every implementation alike
     paper_cfg = compose(list(bench.paper_run))
     pretrain = int(round(paper_cfg.algo.pretrain_updates * paper_cfg.budget.warmup_scale))
     total_updates = int(paper_cfg.budget.updates) + pretrain

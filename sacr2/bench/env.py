@@ -5,7 +5,7 @@
                (the policy's action, the collector's staging, reward assignment, n-step
                transitions, the replay, the per-episode logs); if a Trainer cannot be driven that
                way, ``EpisodeCollector.step`` with random actions instead (method "collector")
-    overhead   raw rate / loop rate - 1: the share of a step's time the loop adds
+    iteration  whole loop iterations (k env steps and an update), against their parts timed alone
 """
 from __future__ import annotations
 
@@ -39,19 +39,61 @@ def raw_runner(task) -> tuple[Runner, Callable[[], None]]:
     return run, env.close
 
 
-def trainer_runner(compose: Callable[[list[str]], object], run_dir: Path) -> tuple[Runner, Callable[[], None]]:
-    """``Trainer._env_step(random=False)``: one online env step of the loop, without the update."""
+class _PerEnvStep:
+    """Runs work that spans ``k`` env steps (an update, a loop iteration) at ``run(n)`` = n env
+    steps' worth, carrying the remainder, so that every runner's rate is in env steps/s."""
+
+    def __init__(self, k: int, work: Callable[[], None]) -> None:
+        self.k, self.work, self.carry = k, work, 0
+
+    def __call__(self, n: int) -> None:
+        self.carry += n
+        while self.carry >= self.k:
+            self.work()
+            self.carry -= self.k
+
+
+def trainer_runners(compose: Callable[[list[str]], object], run_dir: Path,
+                    raw: Runner) -> tuple[dict[str, Runner], int, Callable[[], None]]:
+    """Runners of one Trainer, all in env steps/s; k = ``algo.env_steps_per_update``:
+
+    loop       ``Trainer._env_step(random=False)``: one online env step of the loop, no update
+    update     the update alone: ``replay.sample`` + ``SACAgent.update`` + ``update_priorities``,
+               one per k env steps
+    parts      what a loop without overhead would run: k ``raw`` env steps, then the update
+               alone (alternating them, as a loop does, costs cache refills a sum of separate
+               timings would leave out)
+    iteration  one real loop iteration, as ``Trainer._run_phases`` runs it: k env steps, then
+               ``Trainer._update`` (with its bookkeeping and logs)
+    """
     from sacr2.train import Trainer
 
     cfg = compose(["algo=sac", "budget=smoke", "logger.rollout_every=0", "logger.progress=false",
                    "torch_threads=1"])
     run_dir.mkdir(parents=True, exist_ok=True)
     trainer = Trainer(cfg, run_dir)
+    k = int(cfg.algo.env_steps_per_update)
     step = trainer._env_step  # noqa: SLF001 - the loop's per-step body, timed on its own
+    while len(trainer.replay) < 4 * int(cfg.algo.batch_size):  # something to sample from
+        step(random=True)
 
-    def run(n: int) -> None:
+    def loop(n: int) -> None:
         for _ in range(n):
             step(random=False)
+
+    def update() -> None:
+        batch = trainer.replay.sample(cfg.algo.batch_size, trainer.generator)
+        result = trainer.agent.update(batch)
+        trainer.replay.update_priorities(batch["index"], result.td_error, result.actor_term)
+
+    def parts() -> None:
+        raw(k)
+        update()
+
+    def iteration() -> None:
+        for _ in range(k):
+            step(random=False)
+        trainer._update()  # noqa: SLF001
 
     def close() -> None:
         for name in ("metrics", "rec", "env"):
@@ -59,7 +101,8 @@ def trainer_runner(compose: Callable[[list[str]], object], run_dir: Path) -> tup
             if obj is not None and hasattr(obj, "close"):
                 obj.close()
 
-    return run, close
+    return {"loop": loop, "update": _PerEnvStep(k, update), "parts": _PerEnvStep(k, parts),
+            "iteration": _PerEnvStep(k, iteration)}, k, close
 
 
 def collector_runner(task) -> tuple[Runner, Callable[[], None]]:
@@ -83,8 +126,16 @@ def collector_runner(task) -> tuple[Runner, Callable[[], None]]:
 
 def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, notes: list[str],
               max_round_s: float | None = None) -> dict:
-    """{"env_steps_per_s": {"raw", "loop"}, "loop_overhead", "loop_overhead_method"} (None where n/a)."""
-    out: dict = {"env_steps_per_s": {"raw": None, "loop": None}, "loop_overhead": None, "loop_overhead_method": None}
+    """Env steps/s raw, in the loop without updates and in whole loop iterations, and the loop's
+    overheads (None where n/a):
+
+    loop_overhead      a loop iteration's time over that of its parts, k raw env steps and one
+                       bare update run alternately: t_iteration / t_parts - 1
+    loop_overhead_env  the stricter one, updates left out: t_loop_step / t_raw_step - 1 (the
+                       policy's forward pass, staging and per-episode logs against bare env.step)
+    """
+    out: dict = {"env_steps_per_s": {"raw": None, "loop": None}, "loop_overhead": None,
+                 "loop_overhead_env": None, "loop_overhead_method": None}
     closers: list[Callable[[], None]] = []
     threads = torch.get_num_threads()
     with tempfile.TemporaryDirectory(prefix="sacr2-bench-") as tmp:
@@ -94,20 +145,27 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
             closers.append(close)
             runners = {"raw": raw}
             try:
-                loop, close = trainer_runner(compose, Path(tmp) / "run")
+                loop_runners, k, close = trainer_runners(compose, Path(tmp) / "run", raw)
+                runners.update(loop_runners)
                 method = "trainer"
             except Exception as err:  # noqa: BLE001 - fall back to the collector, and say so
                 notes.append(f"loop: Trainer could not be driven ({type(err).__name__}: {err}); "
                              "timed EpisodeCollector.step instead")
-                loop, close = collector_runner(cfg.task)
+                runners["loop"], close = collector_runner(cfg.task)
                 method = "collector"
             closers.append(close)
-            runners["loop"] = loop
             res = interleaved(runners, steps, rounds, warmup=min(steps, 50), max_round_s=max_round_s)
-            raw_rate, loop_rate = res["raw"]["rate"], res["loop"]["rate"]
-            out = {"env_steps_per_s": {"raw": raw_rate, "loop": loop_rate},
-                   "loop_overhead": raw_rate / loop_rate - 1.0, "loop_overhead_method": method,
-                   "env_rounds": {k: v["rounds"] for k, v in res.items()}}
+            rate = {name: r["rate"] for name, r in res.items()}
+            out = {"env_steps_per_s": {"raw": rate["raw"], "loop": rate["loop"]},
+                   "loop_overhead_env": rate["raw"] / rate["loop"] - 1.0, "loop_overhead": None,
+                   "loop_overhead_method": method, "env_rounds": {n: r["rounds"] for n, r in res.items()}}
+            if "iteration" in rate:
+                out["env_steps_per_s"].update(parts=rate["parts"], iteration=rate["iteration"])
+                out["loop_updates_per_s"] = {n: rate[n] / k for n in ("update", "parts", "iteration")}
+                out["loop_overhead"] = rate["parts"] / rate["iteration"] - 1.0
+                out["denormals"] = denormal_rates(runners["update"], k, steps, rounds, max_round_s)
+            else:
+                notes.append("loop_overhead: n/a without a Trainer (only loop_overhead_env was measured)")
         except Exception as err:  # noqa: BLE001
             notes.append(f"env: n/a, {type(err).__name__}: {err}")
         finally:
@@ -118,6 +176,26 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
                     pass
             torch.set_num_threads(threads)  # the Trainer sets its own
     return out
+
+
+def denormal_rates(update: Runner, k: int, steps: int, rounds: int, max_round_s: float | None) -> dict:
+    """The update of an agent that has trained a while (the loop rounds above), with denormals
+    flushed to zero (what ``Trainer`` sets) and without: Adam's moments of parameters whose
+    gradient stays zero decay into the denormal range, where x86 arithmetic is far slower."""
+
+    def with_flush(flag: bool) -> Runner:
+        def run(n: int) -> None:
+            torch.set_flush_denormal(flag)
+            try:
+                update(n)
+            finally:
+                torch.set_flush_denormal(True)
+        return run
+
+    res = interleaved({"flush": with_flush(True), "no_flush": with_flush(False)}, steps, rounds,
+                      max_round_s=max_round_s)
+    flush, no_flush = res["flush"]["rate"] / k, res["no_flush"]["rate"] / k
+    return {"updates_per_s": {"flush": flush, "no_flush": no_flush}, "speedup": flush / no_flush}
 
 
 def demo_rate(compose: Callable[[list[str]], object], count: int, notes: list[str]) -> dict:

@@ -62,13 +62,25 @@ def table(result: Mapping) -> str:
     if result.get("compile_s") is not None:
         lines.append(f"  compile=true: the first update (compiling) took {result['compile_s']:.1f} s")
     env = result["env_steps_per_s"]
-    overhead = result["loop_overhead"]
+    pct = lambda x: "n/a" if x is None else f"{100 * x:.0f}%"  # noqa: E731
+    upd = result.get("loop_updates_per_s") or {}
     lines += [
         "",
-        f"Environment (reach, random actions), steps/s: raw {_num(env.get('raw'), '{:.0f}').strip()}, "
+        f"Environment (reach), steps/s: raw {_num(env.get('raw'), '{:.0f}').strip()}, "
         f"in the training loop without updates {_num(env.get('loop'), '{:.0f}').strip()} "
-        f"(loop overhead {'n/a' if overhead is None else f'{100 * overhead:.0f}%'}, "
+        f"(overhead over raw env.step {pct(result.get('loop_overhead_env'))}, "
         f"method {result.get('loop_overhead_method') or 'n/a'})",
+        f"Training loop, env steps + updates: {_num(upd.get('iteration'), '{:.0f}').strip()} iterations/s; "
+        f"raw env steps + bare updates alternately {_num(upd.get('parts'), '{:.0f}').strip()}/s "
+        f"(the update alone {_num(upd.get('update'), '{:.0f}').strip()}/s): "
+        f"loop overhead {pct(result.get('loop_overhead'))}",
+    ]
+    den = result.get("denormals")
+    if den:
+        lines.append(f"Denormals (the loop's agent after its rounds): update {den['updates_per_s']['flush']:.0f}/s "
+                     f"flushed to zero (training's setting), {den['updates_per_s']['no_flush']:.0f}/s not: "
+                     f"{den['speedup']:.2f}x")
+    lines += [
         f"Demo generation: {_num(result.get('demos_per_s'), '{:.2f}').strip()} demos/s "
         f"({_num(result.get('demo_env_steps_per_s'), '{:.0f}').strip()} demo env steps/s)",
     ]

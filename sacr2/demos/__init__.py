@@ -13,7 +13,10 @@ __main__ (CLI: ``python -m sacr2.demos task=reach demo.count=1000 demo.path=FILE
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
+import contextlib
+import fcntl
+from collections.abc import Iterator, Mapping
+from pathlib import Path
 
 import gymnasium as gym
 
@@ -51,9 +54,22 @@ def obtain_demos(demo_cfg: Mapping, task_cfg: Mapping, *, env: gym.Env | None = 
         return load_demos(resolve_path(demo_cfg, task_cfg), env=env, task=task_cfg,
                           limit=None if count is None else int(count))
     path = resolve_path(demo_cfg, task_cfg)
-    if not cached_matches(path, demo_cfg, task_cfg):
-        if demo_cfg.get("path") and path.exists():
-            raise DemoFileError(path, "exists but was not generated with these task/demo parameters; "
-                                      "delete it or choose another demo.path")
-        generate_demos(demo_cfg, task_cfg, path, progress=progress)
+    with _exclusive(path):  # parallel runs of a sweep: one generates, the others wait and read it
+        if not cached_matches(path, demo_cfg, task_cfg):
+            if demo_cfg.get("path") and path.exists():
+                raise DemoFileError(path, "exists but was not generated with these task/demo parameters; "
+                                          "delete it or choose another demo.path")
+            generate_demos(demo_cfg, task_cfg, path, progress=progress)
     return load_demos(path, env=env, task=task_cfg)
+
+
+@contextlib.contextmanager
+def _exclusive(path: Path) -> Iterator[None]:
+    """An exclusive lock on ``path``'s ``.lock`` file, held for the block (released if the process dies)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
