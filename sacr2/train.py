@@ -84,6 +84,12 @@ class Trainer:
         scale = cfg.budget.warmup_scale
         self.random_steps = int(round(algo.random_steps * scale))
         self.pretrain_updates = int(round(algo.pretrain_updates * scale))
+        # Read on every step or update: OmegaConf attribute access costs ~75 us, plain values nothing.
+        self.online_updates = int(cfg.budget.updates)
+        self.batch_size = int(algo.batch_size)
+        self.log_every, self.checkpoint_every = int(cfg.train.log_every), int(cfg.train.checkpoint_every)
+        self.rollout_every = int(cfg.logger.rollout_every or 0)
+        self.gamma, self.nstep_n = float(algo.gamma), int(algo.nstep.n)
 
         self.demos: list[Episode] = obtain_demos(cfg.demo, cfg.task)
         self.env = make_env(cfg.task)
@@ -128,7 +134,7 @@ class Trainer:
     def _store(self, episode: Episode) -> int:
         rewards = self.rewards(episode)
         relabelled = int((rewards != episode.reward).sum())
-        tr = episode_transitions(episode, rewards, self.cfg.algo.gamma, self.cfg.algo.nstep.n)
+        tr = episode_transitions(episode, rewards, self.gamma, self.nstep_n)
         self.replay.add({k: v.to(self.device) for k, v in tr.items()})
         return relabelled
 
@@ -181,9 +187,9 @@ class Trainer:
         return self.count.env_steps + self.collector.steps_in_episode
 
     def _update(self) -> bool:
-        if len(self.replay) < self.cfg.algo.batch_size:
+        if len(self.replay) < self.batch_size:
             return False
-        batch = self.replay.sample(self.cfg.algo.batch_size, self.generator)
+        batch = self.replay.sample(self.batch_size, self.generator)
         result = self.agent.update(batch)
         self.replay.update_priorities(batch["index"], result.td_error, result.actor_term)
         self.count.updates += 1
@@ -191,9 +197,9 @@ class Trainer:
         # Non-finite losses are remembered on the device and looked at when the host syncs anyway.
         losses = torch.stack([v for k, v in result.metrics.items() if k.startswith("loss/")])
         self._nonfinite = ~torch.isfinite(losses) if self._nonfinite is None else self._nonfinite | ~torch.isfinite(losses)
-        if self.count.updates % self.cfg.train.log_every == 0:
+        if self.count.updates % self.log_every == 0:
             self._log_update()
-        if self.count.updates % self.cfg.train.checkpoint_every == 0:
+        if self.count.updates % self.checkpoint_every == 0:
             self._checkpoint_due = True
         return True
 
@@ -212,7 +218,7 @@ class Trainer:
                           "replay/demo_transitions": self.replay.demo_count,
                           "replay/relabelled": relabelled}, self.count.env_steps, self.count.updates)
         self._bar_postfix = rate
-        every = self.cfg.logger.rollout_every
+        every = self.rollout_every
         if every and self.count.episodes % every == 0:
             self.log_rollout()
 
@@ -335,12 +341,12 @@ class Trainer:
             bar.update(1)
             self._maybe_checkpoint()
         n = self.collector.num_envs  # one collector step is n env steps
-        while count.online_updates < cfg.budget.updates:
+        while count.online_updates < self.online_updates:
             self._env_step(random=False)
             due = (count.online_steps + n) // k - count.online_steps // k
             count.online_steps += n
             for _ in range(due):  # paper sec. 5: one update per k env steps, whatever n
-                if count.online_updates >= cfg.budget.updates or not self._update():
+                if count.online_updates >= self.online_updates or not self._update():
                     break
                 count.online_updates += 1
                 bar.update(1)
