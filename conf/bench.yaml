@@ -29,6 +29,7 @@ mechanisms:
   bc: [algo.bc.enabled=true]                                  # L_BC (SACBC)
   per: [buffer.per.enabled=true]                              # prioritised replay
   per_sacfd: [buffer.per.enabled=true, buffer.per.sacfd=true] # SACfD's priority, with the actor term
+  per_nstep: [buffer.per.enabled=true, algo.nstep.enabled=true] # both together (target: <= 25% over `replay`)
   two_buffers: [buffer=two]                                   # a demo and an agent buffer
   paper: [algo=sacr2]                                         # the default run: PER + L2
   sacr2_star: [algo=sacr2_star]                               # PER + L2 + L_n + L_BC

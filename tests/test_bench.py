@@ -45,7 +45,7 @@ def test_bench_json_has_the_figures(bench_json):
     rates = r["updates_per_s"]
     assert _positive(rates["sacr2"])
     # one entry per mechanism of conf/bench.yaml, measured or n/a (None) with a note saying why
-    for name in ("sacr2_compiled", "replay", "nstep", "bc", "per", "per_sacfd", "two_buffers", "paper",
+    for name in ("sacr2_compiled", "replay", "nstep", "bc", "per", "per_sacfd", "per_nstep", "two_buffers", "paper",
                  "sacr2_star"):
         assert name in rates
         assert rates[name] is None or _positive(rates[name])

@@ -174,7 +174,7 @@ def test_auc_and_aggregate_table(abc):
 def test_seeds_group_into_labelled_variants(tmp_path):
     smoke = ["budget=smoke"]
     specs = {
-        "a": (["algo=sac", "seed=0"], A), "b": (["algo=sac", "seed=1"], B),
+        "a": (["algo=sac", "seed=0"], A), "b": (["algo=sac", "seed=1", "algo.compile=true"], B),  # compiled: same maths
         "c": (["algo=sac", "seed=2", "logger.rollout_every=7"], C),        # logging only: same variant
         "d": (["algo=sacr2", "seed=0"], A), "e": (["algo=sacr2", "seed=1"], B),
         "f": (["algo=sacr2", "seed=0", "algo.rewards.bonus=10"], A),

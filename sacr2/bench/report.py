@@ -52,6 +52,12 @@ def table(result: Mapping) -> str:
         f"{_num(by[t].get('compiled_ratio_vs_sb3'), '{:7.2f}x'):>14s}" for t in cols))
     lines.append(f"  {'sacr2 / floor':28s}" + "".join(f"{_num(by[t]['fraction_of_floor'], '{:8.2f}'):>14s}"
                                                        for t in cols))
+    base = by[cols[0]]["updates_per_s"].get("replay")
+    costs = [f"{n} {base / r - 1:+.0%}" for n, r in by[cols[0]]["updates_per_s"].items()
+             if base and r and n not in ("sacr2", "sacr2_compiled", "sb3", "replay") and not n.endswith("_compiled")]
+    if costs:  # a mechanism's cost: its time per update over uniform 1-step replay's
+        lines.append(f"  cost over uniform 1-step replay ({cols[0]} thread{'s' if cols[0] != '1' else ''}): "
+                     + ", ".join(costs))
     if "1" in by:
         one = by["1"]
         lines.append(f"  in CPU time (1 thread): sacr2 {_num(one['cpu_updates_per_s']['sacr2'], '{:.1f}')}, "

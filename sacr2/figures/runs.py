@@ -21,9 +21,10 @@ CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
 
-# Config keys (dotted, or a prefix ending in ".") that do not define an experiment.
-IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "logger.", "hydra.", "train.checkpoint_every",
-                "train.log_every", "train.success_window")
+# Config keys (dotted, or a prefix ending in ".") that do not define an experiment: how it was run
+# (device, threads, the update compiled or eager: the same mathematics) and what was logged.
+IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "algo.compile", "logger.", "hydra.",
+                "train.checkpoint_every", "train.log_every", "train.success_window")
 
 
 class FiguresError(Exception):
