@@ -43,6 +43,7 @@ def auto_or(check: tuple[Callable[[Any], bool], str]) -> tuple[Callable[[Any], b
 RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": NON_NEGATIVE_INT,
     "torch_threads": POSITIVE_INT,
+    "flush_denormal": BOOL,
     "algo.gamma": OPEN_UNIT,
     "algo.tau": OPEN_UNIT,
     "algo.lr_actor": POSITIVE,

@@ -77,7 +77,7 @@ class Trainer:
         # Adam's moments of parameters whose gradient stays zero (dead ReLUs) decay into the
         # denormal range, where x86 arithmetic is ~100x slower: without this a paper run's updates
         # slow down ~4x after the first thousands. Values under 1e-38 become zero (they are noise).
-        torch.set_flush_denormal(True)
+        torch.set_flush_denormal(bool(cfg.get("flush_denormal", True)))
         self.device = torch.device(cfg.device)
         self.generator = seed_everything(cfg.seed)
         algo = cfg.algo

@@ -60,9 +60,6 @@ def test_bench_json_has_the_figures(bench_json):
     assert r["loop_overhead"] == pytest.approx(env["parts"] / env["iteration"] - 1)
     for name in ("parts", "iteration"):  # algo=sac: 2 env steps per update
         assert r["loop_updates_per_s"][name] == pytest.approx(env[name] / 2)
-    den = r["denormals"]
-    assert _positive(den["updates_per_s"]["flush"]) and _positive(den["updates_per_s"]["no_flush"])
-    assert den["speedup"] == pytest.approx(den["updates_per_s"]["flush"] / den["updates_per_s"]["no_flush"])
     m = r["machine"]
     assert m["cpu"] and m["cores"] >= 1 and m["torch"] == torch.__version__
     assert r["by_threads"]["1"]["updates_per_s"] == rates

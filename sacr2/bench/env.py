@@ -163,7 +163,6 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
                 out["env_steps_per_s"].update(parts=rate["parts"], iteration=rate["iteration"])
                 out["loop_updates_per_s"] = {n: rate[n] / k for n in ("update", "parts", "iteration")}
                 out["loop_overhead"] = rate["parts"] / rate["iteration"] - 1.0
-                out["denormals"] = denormal_rates(runners["update"], k, steps, rounds, max_round_s)
             else:
                 notes.append("loop_overhead: n/a without a Trainer (only loop_overhead_env was measured)")
         except Exception as err:  # noqa: BLE001
@@ -176,26 +175,6 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
                     pass
             torch.set_num_threads(threads)  # the Trainer sets its own
     return out
-
-
-def denormal_rates(update: Runner, k: int, steps: int, rounds: int, max_round_s: float | None) -> dict:
-    """The update of an agent that has trained a while (the loop rounds above), with denormals
-    flushed to zero (what ``Trainer`` sets) and without: Adam's moments of parameters whose
-    gradient stays zero decay into the denormal range, where x86 arithmetic is far slower."""
-
-    def with_flush(flag: bool) -> Runner:
-        def run(n: int) -> None:
-            torch.set_flush_denormal(flag)
-            try:
-                update(n)
-            finally:
-                torch.set_flush_denormal(True)
-        return run
-
-    res = interleaved({"flush": with_flush(True), "no_flush": with_flush(False)}, steps, rounds,
-                      max_round_s=max_round_s)
-    flush, no_flush = res["flush"]["rate"] / k, res["no_flush"]["rate"] / k
-    return {"updates_per_s": {"flush": flush, "no_flush": no_flush}, "speedup": flush / no_flush}
 
 
 def demo_rate(compose: Callable[[list[str]], object], count: int, notes: list[str]) -> dict:

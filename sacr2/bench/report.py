@@ -80,13 +80,6 @@ def table(result: Mapping) -> str:
         f"raw env steps + bare updates alternately {_num(upd.get('parts'), '{:.0f}').strip()}/s "
         f"(the update alone {_num(upd.get('update'), '{:.0f}').strip()}/s): "
         f"loop overhead {pct(result.get('loop_overhead'))}",
-    ]
-    den = result.get("denormals")
-    if den:
-        lines.append(f"Denormals (the loop's agent after its rounds): update {den['updates_per_s']['flush']:.0f}/s "
-                     f"flushed to zero (training's setting), {den['updates_per_s']['no_flush']:.0f}/s not: "
-                     f"{den['speedup']:.2f}x")
-    lines += [
         f"Demo generation: {_num(result.get('demos_per_s'), '{:.2f}').strip()} demos/s "
         f"({_num(result.get('demo_env_steps_per_s'), '{:.0f}').strip()} demo env steps/s)",
     ]
