@@ -180,16 +180,17 @@ def test_seeds_group_into_labelled_variants(tmp_path):
         "f": (["algo=sacr2", "seed=0", "algo.rewards.bonus=10"], A),
         "g": (["algo=sacr2", "seed=0", "algo.rewards.relabel=false"], A),
         "h": (["algo=sac_demo", "seed=3", "buffer=two"], A),
+        "i": (["variant=sacr2_star_b5", "seed=0"], A),  # a named curve of conf/variant/: labelled by its name
     }
     for name, (ov, succ) in specs.items():
         write_run(tmp_path / "runs" / name, ov[:1] + smoke + ov[1:], succ)
     variants = variants_of(tmp_path / "runs")
     got = {v.label: sorted(v.seeds) for v in variants}
     assert got == {"sac": [0, 1, 2], "sacr2": [0, 1], "sacr2 b=10": [0], "sacr2 no relabel": [0],
-                   "sac_demo buffer=two": [3]}
+                   "sac_demo buffer=two": [3], "sacr2_star_b5": [0]}
     assert F.common_overrides(variants) == ["budget=smoke"]
     by_algo = {v.label: len(v) for v in variants_of(tmp_path / "runs", group_by=["algo.name"])}
-    assert by_algo == {"sac": 3, "sacr2": 4, "sac_demo": 1}
+    assert by_algo == {"sac": 3, "sacr2": 4, "sac_demo": 1, "sacr2_star": 1}
     with pytest.raises(F.FiguresError, match="no run has config key algo.nope"):
         variants_of(tmp_path / "runs", group_by=["algo.nope"])
     # a different config under the same overrides (e.g. an edited preset) is not merged silently

@@ -240,6 +240,8 @@ def short_override(key: str, value: str) -> str:
              "buffer.demo_fraction": "demo fraction", "algo.l2": "L2"}
     if key == "demo" and v == "none":
         return "no demos"
+    if key == "variant":        # a named curve of conf/variant/: its name says it all
+        return str(value)
     if key in names:
         return f"{names[key]}={value}"
     if "." not in key:          # a config group: buffer=two, budget=smoke, demo=file
@@ -282,7 +284,8 @@ def label_variants(variants: Sequence[Variant], group_by: Sequence[str] | None =
     algos = {v.algo for v in variants}
     for v, toks in zip(variants, tokens):
         rest = [t for t in toks if t not in common]
-        head = [v.algo] if keep_algo or len(algos) > 1 else []
+        named = any(o.lstrip("+").startswith("variant=") for o in v.runs[0].overrides)  # names its algo too
+        head = [v.algo] if (keep_algo or len(algos) > 1) and not named else []
         v.label = " ".join(head + rest) or "default"
     _disambiguate(variants)
     return [v.label for v in variants]
