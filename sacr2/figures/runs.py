@@ -23,8 +23,8 @@ REQUIRED_COLUMNS = ("episode", "env_step", "success")
 
 # Config keys (dotted, or a prefix ending in ".") that do not define an experiment: how it was run
 # (device, threads, the update compiled or eager: the same mathematics) and what was logged.
-IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "flush_denormal", "algo.compile", "logger.", "hydra.",
-                "train.checkpoint_every", "train.log_every", "train.success_window")
+IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "flush_denormal", "algo.compile", "logger.",
+                "hydra.", "train.checkpoint_every", "train.log_every", "train.success_window")
 
 
 class FiguresError(Exception):
