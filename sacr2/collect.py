@@ -127,7 +127,9 @@ class EpisodeCollector:
         next_obs, reward, terminated, truncated, info = self.env.step(actions.to(self.device))
         next_obs = _host(next_obs, torch.float32).reshape(n, self.obs_dim)
         reward = _host(reward, torch.float32).reshape(n)
-        ended = (_host(terminated, torch.bool) | _host(truncated, torch.bool)).reshape(n)
+        term = _host(terminated, torch.bool).reshape(n)
+        trunc = _host(truncated, torch.bool).reshape(n)
+        ended = term | trunc
 
         lengths = self._length
         self._reserve(max(lengths) + 1)
@@ -142,8 +144,6 @@ class EpisodeCollector:
         if not ended.any():
             return []
         done = ended.nonzero().flatten().tolist()
-        term = _host(terminated, torch.bool).reshape(n)
-        trunc = _host(truncated, torch.bool).reshape(n)
         success = _host(info["success"], torch.bool).reshape(n)
         episodes = [self._finish(i, bool(term[i]), bool(trunc[i]), bool(success[i])) for i in done]
         for i in done:  # episode numbers are handed out in sub-env order

@@ -6,7 +6,7 @@ import pytest
 import torch
 from torch.nn import functional as F
 
-from sac_reference import critic_ref
+from sac_reference import critic_ref, random_batch
 from sacr2.agent import SACAgent, SACConfig
 from sacr2.agent import losses as L
 from sacr2.agent.networks import EnsembleCritic, TanhGaussianActor
@@ -82,14 +82,7 @@ class PlainSAC:
 
 
 def _batch(n=16, obs_dim=5, act_dim=3, seed=0):
-    g = torch.Generator().manual_seed(seed)
-    return {
-        "obs": torch.randn(n, obs_dim, generator=g), "action": torch.rand(n, act_dim, generator=g) * 2 - 1,
-        "reward": torch.randn(n, generator=g), "next_obs": torch.randn(n, obs_dim, generator=g),
-        "discount": torch.tensor([0.99, 0.0] * (n // 2)), "nstep_return": torch.randn(n, generator=g),
-        "nstep_obs": torch.randn(n, obs_dim, generator=g), "nstep_discount": torch.full((n,), 0.99 ** 5),
-        "is_demo": torch.tensor([True, False, False, True] * (n // 4)), "weight": torch.rand(n, generator=g) + 0.5,
-    }
+    return random_batch(n, obs_dim, act_dim, seed, demo_pattern=(True, False, False, True))
 
 
 @pytest.mark.parametrize("kw", [{}, {"nstep": True}, {"bc": True, "actor_term": True, "l2": 1e-3},

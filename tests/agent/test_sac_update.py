@@ -4,19 +4,12 @@ import copy
 import pytest
 import torch
 
-from sac_reference import critic_ref
+from sac_reference import critic_ref, random_batch
 from sacr2.agent import SACAgent, SACConfig
 
 
 def _batch(n=8, obs_dim=3, act_dim=2, seed=0):
-    g = torch.Generator().manual_seed(seed)
-    return {
-        "obs": torch.randn(n, obs_dim, generator=g), "action": torch.rand(n, act_dim, generator=g) * 2 - 1,
-        "reward": torch.randn(n, generator=g), "next_obs": torch.randn(n, obs_dim, generator=g),
-        "discount": torch.tensor([0.99, 0.0] * (n // 2)), "nstep_return": torch.randn(n, generator=g),
-        "nstep_obs": torch.randn(n, obs_dim, generator=g), "nstep_discount": torch.full((n,), 0.99 ** 5),
-        "is_demo": torch.tensor([True, False] * (n // 2)), "weight": torch.rand(n, generator=g) + 0.5,
-    }
+    return random_batch(n, obs_dim, act_dim, seed)
 
 
 @pytest.mark.parametrize("nstep", [False, True])
