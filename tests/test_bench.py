@@ -8,13 +8,14 @@ import math
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 import torch
 
 from sacr2.bench.report import paper_run
-from sacr2.bench.timing import interleaved
+from sacr2.bench.timing import Replicas, interleaved, paired_costs
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -63,6 +64,12 @@ def test_bench_json_has_the_figures(bench_json):
     m = r["machine"]
     assert m["cpu"] and m["cores"] >= 1 and m["torch"] == torch.__version__
     assert r["by_threads"]["1"]["updates_per_s"] == rates
+    # quick: every eager row is two instances sharing its rounds, and reports how far apart they ran
+    assert r["settings"]["replicas"] == 2
+    assert r["replica_spread"]["replay"] >= 0 and "sacr2_compiled" not in r["replica_spread"]
+    costs = r["by_threads"]["1"]["cost_over_replay"]
+    rounds = r["by_threads"]["1"]["rounds"]
+    assert costs["per_nstep"] == pytest.approx(rounds["replay"][0] / rounds["per_nstep"][0] - 1)  # one round
     run = r["paper_run"]["sacr2"]
     assert run["updates"] == 133000 and run["env_steps"] == 261000 and _positive(run["total_s"])
 
@@ -91,3 +98,33 @@ def test_interleaved_and_paper_run_arithmetic():
     run = paper_run(1000, 2000, update_rate=100.0, env_rate=400.0, demos=10, demo_rate=2.0)
     assert (run["update_s"], run["env_s"], run["total_s"], run["demo_s"]) == (10.0, 5.0, 15.0, 5.0)
     assert paper_run(10, 10, None, 1.0)["total_s"] is None
+
+
+def test_replicas_share_the_units_fairly_and_measure_their_spread():
+    done = [[], [], []]
+    slow = {2: 0.002}  # the third replica takes 2 ms a unit longer
+
+    def replica(i):
+        def run(n):
+            done[i].append(n)
+            if i in slow:
+                time.sleep(slow[i] * n)
+        return run
+
+    r = Replicas([replica(i) for i in range(3)])
+    r(7)  # 3 + 2 + 2, the odd unit to the first
+    r(2)  # then the turn goes on: the second and the third
+    r(1)  # and back to the first
+    assert done == [[3, 1], [2, 1], [2, 1]]
+    assert sum(map(sum, done)) == 10 and r.units == [4, 3, 3]
+    assert r.spread() > 0.5  # the sleeping replica is far slower per unit than the others
+    assert Replicas([replica(0)]).spread() is None
+
+
+def test_paired_costs_are_medians_of_round_ratios():
+    # round 2 is a burst of load that halves both; a ratio of medians would read 100/60 - 1
+    rounds = {"replay": [100.0, 50.0, 100.0], "per": [80.0, 40.0, 50.0], "same": [100.0, 50.0, 100.0]}
+    costs = paired_costs(rounds, "replay")
+    assert costs["per"] == pytest.approx(0.25)  # ratios 1.25, 1.25, 2.0: the median drops the outlier
+    assert costs["same"] == pytest.approx(0.0)
+    assert "replay" not in costs

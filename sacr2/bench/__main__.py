@@ -28,7 +28,7 @@ def _threads(spec) -> list[int]:
 def run(bench, compose) -> dict:
     from sacr2.bench.env import demo_rate, env_rates
     from sacr2.bench.report import paper_run
-    from sacr2.bench.timing import interleaved, load_average, machine
+    from sacr2.bench.timing import Replicas, interleaved, load_average, machine, paired_costs
     from sacr2.bench.updates import Shape, build_runners
 
     sizes = bench.quick_sizes if bench.quick else bench.full_sizes
@@ -55,7 +55,8 @@ def run(bench, compose) -> dict:
     mechanisms = {name: list(ov) for name, ov in bench.mechanisms.items()}
     runners, missing = build_runners(shape, int(size["replay_fill"]), mechanisms, compose, total_updates,
                                      bool(bench.sb3), notes, compiled=bool(bench.compile),
-                                     compiled_mechanisms=[str(bench.paper_mechanism)])
+                                     compiled_mechanisms=[str(bench.paper_mechanism)],
+                                     replicas=int(size["replicas"]))
     result["compile_s"] = getattr(runners.get("sacr2_compiled"), "compile_s", None)
     default_threads = torch.get_num_threads()
     by_threads: dict[str, dict] = {}
@@ -75,6 +76,9 @@ def run(bench, compose) -> dict:
             "floor_updates_per_s": floor,
             "fraction_of_floor": ours / floor if ours else None,
             "rounds": {n: res[n]["rounds"] for n in runners},
+            # a mechanism's cost: its time per update over uniform 1-step replay's, round by round
+            "cost_over_replay": (paired_costs({n: res[n]["rounds"] for n in runners if n not in ("floor", "sb3")},
+                                              "replay") if "replay" in runners else {}),
         }
         if t == 1:  # CPU-time rates: steadier under other load, meaningful with one thread only
             cpu = {n: res[n]["cpu_rate"] for n in runners if n != "floor"}
@@ -88,6 +92,8 @@ def run(bench, compose) -> dict:
             })
     torch.set_num_threads(default_threads)
     result["by_threads"] = by_threads
+    # over all thread counts: the slowest replica's time per update over the fastest's, minus one
+    result["replica_spread"] = {n: r.spread() for n, r in runners.items() if isinstance(r, Replicas)}
     first = by_threads[str(threads[0])]
     result.update({k: first[k] for k in ("updates_per_s", "ratio_vs_sb3", "compiled_ratio_vs_sb3",
                                          "floor_updates_per_s", "fraction_of_floor")})

@@ -52,12 +52,16 @@ def table(result: Mapping) -> str:
         f"{_num(by[t].get('compiled_ratio_vs_sb3'), '{:7.2f}x'):>14s}" for t in cols))
     lines.append(f"  {'sacr2 / floor':28s}" + "".join(f"{_num(by[t]['fraction_of_floor'], '{:8.2f}'):>14s}"
                                                        for t in cols))
-    base = by[cols[0]]["updates_per_s"].get("replay")
-    costs = [f"{n} {base / r - 1:+.0%}" for n, r in by[cols[0]]["updates_per_s"].items()
-             if base and r and n not in ("sacr2", "sacr2_compiled", "sb3", "replay") and not n.endswith("_compiled")]
-    if costs:  # a mechanism's cost: its time per update over uniform 1-step replay's
-        lines.append(f"  cost over uniform 1-step replay ({cols[0]} thread{'s' if cols[0] != '1' else ''}): "
-                     + ", ".join(costs))
+    costs = [f"{n} {c:+.0%}" for n, c in by[cols[0]].get("cost_over_replay", {}).items()
+             if n not in ("sacr2", "sacr2_compiled") and not n.endswith("_compiled")]
+    if costs:  # a mechanism's cost: its time per update over uniform 1-step replay's, paired by round
+        lines.append(f"  cost over uniform 1-step replay, median of the rounds' ratios ({cols[0]} "
+                     f"thread{'s' if cols[0] != '1' else ''}): " + ", ".join(costs))
+    spread = {n: v for n, v in (result.get("replica_spread") or {}).items() if v is not None}
+    if spread:  # how far apart identical instances ran: the resolution of a row, and of a cost
+        lines.append(f"  each eager row over {result['settings'].get('replicas')} identical instances; slowest over "
+                     f"fastest: median {sorted(spread.values())[len(spread) // 2]:+.0%}, "
+                     + ", ".join(f"{n} {v:+.0%}" for n, v in spread.items()))
     if "1" in by:
         one = by["1"]
         lines.append(f"  in CPU time (1 thread): sacr2 {_num(one['cpu_updates_per_s']['sacr2'], '{:.1f}')}, "

@@ -13,6 +13,45 @@ import torch
 Runner = Callable[[int], None]
 
 
+class Replicas:
+    """One implementation built several times over, timed as one runner: ``run(n)`` shares the n
+    units out among the replicas in turn. Two identical SAC agents in one process can differ by
+    10-25% in updates/s, stably for the process's life, with where their tensors happened to land
+    in memory (cache-set conflicts): a row built once carries that luck, and the cost of a
+    mechanism, a difference of two rows, carries both rows'. Averaged over replicas, it shrinks;
+    ``spread`` reports what is left to see (the slowest replica's time per unit over the fastest's,
+    minus one)."""
+
+    def __init__(self, replicas: list[Runner]) -> None:
+        if not replicas:
+            raise ValueError("Replicas needs at least one runner")
+        self.replicas = replicas
+        self.seconds = [0.0] * len(replicas)
+        self.units = [0] * len(replicas)
+        self._next = 0  # who takes the next unit, so that small calls share fairly too
+        self.compile_s = getattr(replicas[0], "compile_s", None)
+
+    def __call__(self, n: int) -> None:
+        k = len(self.replicas)
+        shares = [n // k + ((i - self._next) % k < n % k) for i in range(k)]
+        self._next = (self._next + n) % k
+        for i, m in enumerate(shares):
+            if m:
+                start = time.perf_counter()
+                self.replicas[i](m)
+                self.seconds[i] += time.perf_counter() - start
+                self.units[i] += m
+
+    def spread(self) -> float | None:
+        per_unit = [s / u for s, u in zip(self.seconds, self.units) if u]
+        return max(per_unit) / min(per_unit) - 1 if len(per_unit) > 1 else None
+
+
+def replicated(build: Callable[[], Runner], replicas: int) -> Runner:
+    """``build()`` once, or ``replicas`` times as one ``Replicas`` runner."""
+    return build() if replicas <= 1 else Replicas([build() for _ in range(replicas)])
+
+
 def interleaved(runners: Mapping[str, Runner], units: int, rounds: int, warmup: int = 0,
                 max_round_s: float | None = None) -> dict[str, dict]:
     """Rates (units/s) of each runner, measured A B C A B C ... for ``rounds`` rounds of ``units``.
@@ -51,6 +90,16 @@ def interleaved(runners: Mapping[str, Runner], units: int, rounds: int, warmup: 
             cpu[name].append(done / max(end_cpu - start_cpu, 1e-9))
     return {name: {"rate": statistics.median(wall[name]), "cpu_rate": statistics.median(cpu[name]),
                    "rounds": wall[name]} for name in runners}
+
+
+def paired_costs(rounds: Mapping[str, list[float]], base: str) -> dict[str, float]:
+    """Each runner's time per unit over ``base``'s, minus one: the median over rounds of the ratio
+    of the two rates in the same round. Load that comes and goes on the machine (the rates of one
+    runner swing by 20% from round to round on a shared VM) hits neighbours in a round alike, so the
+    round's ratio keeps less of it than a ratio of medians."""
+    ref = rounds[base]
+    return {name: statistics.median(b / r for b, r in zip(ref, rs)) - 1
+            for name, rs in rounds.items() if name != base and len(rs) == len(ref) and all(rs)}
 
 
 def cpu_model() -> str:

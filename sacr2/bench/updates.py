@@ -14,7 +14,7 @@ import torch
 from torch import Tensor
 
 from sacr2.agent import SACAgent, SACConfig
-from sacr2.bench.timing import Runner
+from sacr2.bench.timing import Runner, replicated
 
 
 @dataclass(frozen=True)
@@ -248,12 +248,15 @@ def floor_runner(shape: Shape, seed: int = 0) -> Runner:
 def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str]],
                   compose: Callable[[list[str]], object], total_updates: int, sb3: bool,
                   notes: list[str], compiled: bool = True,
-                  compiled_mechanisms: Sequence[str] = ()) -> tuple[dict[str, Runner], dict[str, None]]:
+                  compiled_mechanisms: Sequence[str] = (), replicas: int = 1) -> tuple[dict[str, Runner], dict[str, None]]:
     """All update runners: ``floor``, ``sacr2``, ``sacr2_compiled`` (``SACConfig.compile``),
     ``sb3``, one per mechanism and ``<name>_compiled`` for each of ``compiled_mechanisms``. A
     runner that cannot be built (a missing optional package, a module not there yet, a compiler
-    that fails) is reported as n/a: returned in the second dict, with the reason in ``notes``."""
-    runners: dict[str, Runner] = {"floor": floor_runner(shape), "sacr2": sacr2_runner(shape, fill)}
+    that fails) is reported as n/a: returned in the second dict, with the reason in ``notes``.
+    Each eager runner is built ``replicas`` times (``timing.Replicas``); compiled ones once, as
+    each replica would compile again."""
+    runners: dict[str, Runner] = {"floor": replicated(lambda: floor_runner(shape), replicas),
+                                  "sacr2": replicated(lambda: sacr2_runner(shape, fill), replicas)}
     missing: dict[str, None] = {}
     if compiled:
         try:
@@ -266,7 +269,7 @@ def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str
         notes.append("sacr2_compiled: n/a, switched off (compile=false)")
     if sb3:
         try:
-            runners["sb3"] = sb3_runner(shape, fill)
+            runners["sb3"] = replicated(lambda: sb3_runner(shape, fill), replicas)
         except ImportError as err:
             missing["sb3"] = None
             notes.append(f"sb3: n/a, stable-baselines3 is not installed ({err}); install the bench extra")
@@ -285,7 +288,8 @@ def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str
             cfg = compose([*algo, *base, *overrides])
             if "demo_capacity" in cfg.buffer:
                 cfg.buffer.demo_capacity = fill
-            runners[row] = mechanism_runner(cfg, shape, fill, total_updates, compile=compile_)
+            runners[row] = replicated(lambda: mechanism_runner(cfg, shape, fill, total_updates, compile=compile_),
+                                      1 if compile_ else replicas)
         except Exception as err:  # noqa: BLE001 - a mechanism that cannot run is reported, not fatal
             missing[row] = None
             notes.append(f"{row}: n/a, {type(err).__name__}: {str(err).splitlines()[0] if str(err) else ''}")

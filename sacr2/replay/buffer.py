@@ -73,7 +73,8 @@ class ReplayBuffer:
         ``valid`` False are left alone. A no-op for uniform sampling."""
         if not self.sampler.prioritized:
             return
-        is_demo = self.storage.column("is_demo").index_select(0, indices)  # 0/1, as stored
+        is_demo = (self.storage.column("is_demo").index_select(0, indices)  # 0/1, as stored
+                   if self.sampler.needs_is_demo else None)
         self.sampler.update_priorities(indices, td_error, actor_term, is_demo, valid)
 
     def stats(self, step: int | None = None) -> dict[str, float]:

@@ -70,6 +70,8 @@ class PrioritizedSampler:
         self.beta0 = float(beta0)
         self.total_updates = max(1, int(total_updates))
         self.priority_cfg = priority_cfg
+        # only SACfD's demo bonus reads is_demo: plain PER spares the batch a gather from storage
+        self.needs_is_demo = priority_cfg.sacfd
         self._strata = torch.zeros(0, dtype=self.tree.leaves.dtype, device=self.device)  # i / batch_size
 
     def beta(self, step: int) -> float:
@@ -95,7 +97,7 @@ class PrioritizedSampler:
         return indices, weights
 
     def update_priorities(self, indices: Tensor, td_error: Tensor, actor_term: Tensor | None,
-                          is_demo: Tensor, valid: Tensor | None = None) -> None:
+                          is_demo: Tensor | None, valid: Tensor | None = None) -> None:
         p = priority(td_error.detach().to(self.device), self.priority_cfg,
                      None if actor_term is None else actor_term.detach().to(self.device), is_demo)
         self.tree.update(indices, p.pow_(self.alpha), valid)

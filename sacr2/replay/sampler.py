@@ -13,6 +13,7 @@ from torch import Tensor
 
 class Sampler(Protocol):
     prioritized: bool  # whether update_priorities does anything
+    needs_is_demo: bool  # whether update_priorities reads is_demo (else it is handed None)
 
     def on_add(self, indices: Tensor) -> None:
         """New transitions were written to these slots."""
@@ -22,7 +23,7 @@ class Sampler(Protocol):
         number of batches drawn before this one (PER anneals beta with it)."""
 
     def update_priorities(self, indices: Tensor, td_error: Tensor, actor_term: Tensor | None,
-                          is_demo: Tensor, valid: Tensor | None = None) -> None:
+                          is_demo: Tensor | None, valid: Tensor | None = None) -> None:
         """New priorities for sampled slots; entries with ``valid`` False are ignored."""
 
     def stats(self, size: int, step: int) -> dict[str, float]:
@@ -42,6 +43,7 @@ def uniform_noise(batch_size: int, generator: torch.Generator, device: torch.dev
 
 class UniformSampler:
     prioritized = False
+    needs_is_demo = False
 
     def __init__(self, device: torch.device | str = "cpu") -> None:
         self.device = torch.device(device)
@@ -56,7 +58,7 @@ class UniformSampler:
         return indices.to(self.device), torch.ones(batch_size, device=self.device)
 
     def update_priorities(self, indices: Tensor, td_error: Tensor, actor_term: Tensor | None,
-                          is_demo: Tensor, valid: Tensor | None = None) -> None:
+                          is_demo: Tensor | None, valid: Tensor | None = None) -> None:
         pass
 
     def stats(self, size: int, step: int) -> dict[str, float]:
