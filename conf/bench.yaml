@@ -14,7 +14,7 @@ replay_fill: null         # transitions in each replay (and in stable-baselines3
 max_round_s: null         # a round of one implementation stops early after this long (a loaded machine)
 replicas: null            # instances of each eager update runner sharing its rounds: two identical agents
                           # can differ by 10-25% in updates/s with where their memory landed
-full_sizes: {repeats: 21, updates: 50, env_steps: 400, demos: 5, replay_fill: 100000, max_round_s: 3.0, replicas: 6}
+full_sizes: {repeats: 21, updates: 50, env_steps: 150, demos: 5, replay_fill: 100000, max_round_s: 3.0, replicas: 6}
 quick_sizes: {repeats: 3, updates: 40, env_steps: 150, demos: 2, replay_fill: 10000, max_round_s: 1.0, replicas: 2}
 sb3: true                 # compare with stable-baselines3's SAC (the `bench` extra of pyproject.toml)
 compile: true             # also time SACConfig(compile=true) (its first update compiles: tens of seconds)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import torch
 
-from sacr2.bench.timing import Runner, interleaved
+from sacr2.bench.timing import Runner, interleaved, paired_costs
 
 
 def raw_runner(task) -> tuple[Runner, Callable[[], None]]:
@@ -133,6 +133,7 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
                        bare update run alternately: t_iteration / t_parts - 1
     loop_overhead_env  the stricter one, updates left out: t_loop_step / t_raw_step - 1 (the
                        policy's forward pass, staging and per-episode logs against bare env.step)
+Both are medians over rounds of the round's ratio; the rates are medians over rounds.
     """
     out: dict = {"env_steps_per_s": {"raw": None, "loop": None}, "loop_overhead": None,
                  "loop_overhead_env": None, "loop_overhead_method": None}
@@ -156,13 +157,16 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
             closers.append(close)
             res = interleaved(runners, steps, rounds, warmup=min(steps, 50), max_round_s=max_round_s)
             rate = {name: r["rate"] for name, r in res.items()}
+            rounds_of = {n: r["rounds"] for n, r in res.items()}
+            # overheads paired round by round (timing.paired_costs), as the mechanisms' costs are
             out = {"env_steps_per_s": {"raw": rate["raw"], "loop": rate["loop"]},
-                   "loop_overhead_env": rate["raw"] / rate["loop"] - 1.0, "loop_overhead": None,
-                   "loop_overhead_method": method, "env_rounds": {n: r["rounds"] for n, r in res.items()}}
+                   "loop_overhead_env": paired_costs({n: rounds_of[n] for n in ("raw", "loop")}, "raw")["loop"],
+                   "loop_overhead": None, "loop_overhead_method": method, "env_rounds": rounds_of}
             if "iteration" in rate:
                 out["env_steps_per_s"].update(parts=rate["parts"], iteration=rate["iteration"])
                 out["loop_updates_per_s"] = {n: rate[n] / k for n in ("update", "parts", "iteration")}
-                out["loop_overhead"] = rate["parts"] / rate["iteration"] - 1.0
+                out["loop_overhead"] = paired_costs({n: rounds_of[n] for n in ("parts", "iteration")},
+                                                    "parts")["iteration"]
             else:
                 notes.append("loop_overhead: n/a without a Trainer (only loop_overhead_env was measured)")
         except Exception as err:  # noqa: BLE001
