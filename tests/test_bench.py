@@ -59,7 +59,8 @@ def test_bench_json_has_the_figures(bench_json):
     assert r["loop_overhead_env"] == pytest.approx(env["raw"] / env["loop"] - 1)
     # the whole-iteration overhead: a real loop iteration against its parts (raw steps + bare update)
     assert r["loop_overhead"] == pytest.approx(env["parts"] / env["iteration"] - 1)
-    for name in ("parts", "iteration"):  # algo=sac: 2 env steps per update
+    assert r["loop_overhead_acting"] == pytest.approx(env["acting"] / env["iteration"] - 1)
+    for name in ("parts", "acting", "iteration"):  # algo=sac: 2 env steps per update
         assert r["loop_updates_per_s"][name] == pytest.approx(env[name] / 2)
     m = r["machine"]
     assert m["cpu"] and m["cores"] >= 1 and m["torch"] == torch.__version__

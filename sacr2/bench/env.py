@@ -15,11 +15,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 import torch
+from torch import Tensor
 
 from sacr2.bench.timing import Runner, interleaved, paired_costs
 
 
-def raw_runner(task) -> tuple[Runner, Callable[[], None]]:
+def raw_runner(task, policy: Callable[[Tensor], Tensor] | None = None) -> tuple[Runner, Callable[[], None]]:
+    """Bare ``env.step``, a reset when an episode ends; actions uniform at random, or ``policy(obs)``."""
     from sacr2.envs import make_env
 
     env = make_env(task)
@@ -27,14 +29,16 @@ def raw_runner(task) -> tuple[Runner, Callable[[], None]]:
     low = torch.as_tensor(space.low, dtype=torch.float32)
     high = torch.as_tensor(space.high, dtype=torch.float32)
     g = torch.Generator().manual_seed(0)
-    env.reset(seed=0)
+    obs = env.reset(seed=0)[0]
 
     def run(n: int) -> None:
+        nonlocal obs
         for _ in range(n):
-            action = low + (high - low) * torch.rand(1, low.shape[0], generator=g)
-            _, _, terminated, truncated, _ = env.step(action)
+            action = (low + (high - low) * torch.rand(1, low.shape[0], generator=g) if policy is None
+                      else policy(obs))
+            obs, _, terminated, truncated, _ = env.step(action)
             if bool(terminated[0]) or bool(truncated[0]):
-                env.reset()
+                obs = env.reset()[0]
 
     return run, env.close
 
@@ -63,6 +67,8 @@ def trainer_runners(compose: Callable[[list[str]], object], run_dir: Path,
     parts      what a loop without overhead would run: k ``raw`` env steps, then the update
                alone (alternating them, as a loop does, costs cache refills a sum of separate
                timings would leave out)
+    acting     ``parts`` with the raw env steps acting on the trainer's policy (``SACAgent.act``):
+               every loop has to run the policy, so its forward pass is left out of the overhead
     iteration  one real loop iteration, as ``Trainer._run_phases`` runs it: k env steps, then
                ``Trainer._update`` (with its bookkeeping and logs)
     """
@@ -90,19 +96,26 @@ def trainer_runners(compose: Callable[[list[str]], object], run_dir: Path,
         raw(k)
         update()
 
+    policy_raw, close_policy_env = raw_runner(cfg.task, trainer.agent.act)
+
+    def acting() -> None:
+        policy_raw(k)
+        update()
+
     def iteration() -> None:
         for _ in range(k):
             step(random=False)
         trainer._update()  # noqa: SLF001
 
     def close() -> None:
+        close_policy_env()
         for name in ("metrics", "rec", "env"):
             obj = getattr(trainer, name, None)
             if obj is not None and hasattr(obj, "close"):
                 obj.close()
 
     return {"loop": loop, "update": _PerEnvStep(k, update), "parts": _PerEnvStep(k, parts),
-            "iteration": _PerEnvStep(k, iteration)}, k, close
+            "acting": _PerEnvStep(k, acting), "iteration": _PerEnvStep(k, iteration)}, k, close
 
 
 def collector_runner(task) -> tuple[Runner, Callable[[], None]]:
@@ -131,12 +144,15 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
 
     loop_overhead      a loop iteration's time over that of its parts, k raw env steps and one
                        bare update run alternately: t_iteration / t_parts - 1
+    loop_overhead_acting  the same against ``acting``, whose env steps act on the policy: the
+                       loop's own bookkeeping (staging, replay writes, logs), the policy's forward
+                       pass being work any loop does
     loop_overhead_env  the stricter one, updates left out: t_loop_step / t_raw_step - 1 (the
                        policy's forward pass, staging and per-episode logs against bare env.step)
 Both are medians over rounds of the round's ratio; the rates are medians over rounds.
     """
     out: dict = {"env_steps_per_s": {"raw": None, "loop": None}, "loop_overhead": None,
-                 "loop_overhead_env": None, "loop_overhead_method": None}
+                 "loop_overhead_acting": None, "loop_overhead_env": None, "loop_overhead_method": None}
     closers: list[Callable[[], None]] = []
     threads = torch.get_num_threads()
     with tempfile.TemporaryDirectory(prefix="sacr2-bench-") as tmp:
@@ -163,10 +179,10 @@ Both are medians over rounds of the round's ratio; the rates are medians over ro
                    "loop_overhead_env": paired_costs({n: rounds_of[n] for n in ("raw", "loop")}, "raw")["loop"],
                    "loop_overhead": None, "loop_overhead_method": method, "env_rounds": rounds_of}
             if "iteration" in rate:
-                out["env_steps_per_s"].update(parts=rate["parts"], iteration=rate["iteration"])
-                out["loop_updates_per_s"] = {n: rate[n] / k for n in ("update", "parts", "iteration")}
-                out["loop_overhead"] = paired_costs({n: rounds_of[n] for n in ("parts", "iteration")},
-                                                    "parts")["iteration"]
+                out["env_steps_per_s"].update(parts=rate["parts"], acting=rate["acting"], iteration=rate["iteration"])
+                out["loop_updates_per_s"] = {n: rate[n] / k for n in ("update", "parts", "acting", "iteration")}
+                for key, base in (("loop_overhead", "parts"), ("loop_overhead_acting", "acting")):
+                    out[key] = paired_costs({n: rounds_of[n] for n in (base, "iteration")}, base)["iteration"]
             else:
                 notes.append("loop_overhead: n/a without a Trainer (only loop_overhead_env was measured)")
         except Exception as err:  # noqa: BLE001

@@ -83,7 +83,8 @@ def table(result: Mapping) -> str:
         f"Training loop, env steps + updates: {_num(upd.get('iteration'), '{:.0f}').strip()} iterations/s; "
         f"raw env steps + bare updates alternately {_num(upd.get('parts'), '{:.0f}').strip()}/s "
         f"(the update alone {_num(upd.get('update'), '{:.0f}').strip()}/s): "
-        f"loop overhead {pct(result.get('loop_overhead'))}",
+        f"loop overhead {pct(result.get('loop_overhead'))}; against raw env steps acting on the policy and "
+        f"bare updates ({_num(upd.get('acting'), '{:.0f}').strip()}/s): {pct(result.get('loop_overhead_acting'))}",
         f"Demo generation: {_num(result.get('demos_per_s'), '{:.2f}').strip()} demos/s "
         f"({_num(result.get('demo_env_steps_per_s'), '{:.0f}').strip()} demo env steps/s)",
     ]
