@@ -135,11 +135,19 @@ def iqm_ci(values: Sequence[float], reps: int = 5000, ci: float = 0.95, seed: in
     from rliable import library as rly
 
     scores = {"x": np.asarray(values, dtype=float).reshape(-1, 1)}
-    with warnings.catch_warnings():  # arch's notice that rliable still passes a RandomState
-        warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)
-        point, interval = rly.get_interval_estimates(
-            scores, lambda s: np.array([trimmed_iqm(s)]), reps=reps,
-            confidence_interval_size=ci, random_state=np.random.RandomState(seed))
+    # rliable 1.2's StratifiedBootstrap draws its resamples from numpy's global generator and
+    # ignores random_state; seed that one for the call (then put it back) so the CI is a
+    # function of the values and the seed, as its signature promises.
+    outer = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():  # arch's notice that rliable still passes a RandomState
+            warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)
+            point, interval = rly.get_interval_estimates(
+                scores, lambda s: np.array([trimmed_iqm(s)]), reps=reps,
+                confidence_interval_size=ci, random_state=np.random.RandomState(seed))
+    finally:
+        np.random.set_state(outer)
     return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
 
 
