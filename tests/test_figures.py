@@ -153,7 +153,16 @@ def test_iqm_follows_rliable():
     point, lo, hi = F.iqm_ci([0.1, 0.5, 0.6, 1.0], reps=2000)
     assert point == pytest.approx(0.55) and 0.1 <= lo <= point <= hi <= 1.0
     assert F.iqm_ci([0.7] * 4, reps=200) == pytest.approx((0.7, 0.7, 0.7))
-    assert F.iqm_ci([0.1, 0.5, 0.6, 1.0], reps=500, seed=3) == F.iqm_ci([0.1, 0.5, 0.6, 1.0], reps=500, seed=3)
+    # the same seed gives the same CI whatever numpy's global generator holds (rliable draws from it)
+    x = rng.random(5)
+    np.random.seed(1)
+    first = F.iqm_ci(x, reps=200, seed=3)
+    after = np.random.random()
+    np.random.seed(2)
+    assert F.iqm_ci(x, reps=200, seed=3) == first
+    np.random.seed(1)
+    assert np.random.random() == after                  # the caller's global stream is left alone
+    assert F.iqm_ci(x, reps=200, seed=4) != first       # and the seed does reach the bootstrap
 
 
 def test_auc_and_aggregate_table(abc):
@@ -255,6 +264,37 @@ def test_cli_writes_png_and_tables(abc, tmp_path, capsys):
     rerun_line = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("rerun: ")]
     assert rerun_line[0].endswith(f"{abc / 'x' / '0_sacr2_s0' / 'run.rrd'} {out / 'exp.rbl'}")
     assert (out / "exp.rbl").stat().st_size > 0
+
+
+def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp_path, capsys):
+    import gzip
+
+    import pandas as pd
+
+    rec, out1, out2, out3 = (tmp_path / n for n in ("records", "out1", "out2", "out3"))
+    common = ["--name", "exp", "--window", "4", "--reps", "50"]
+    assert figures_main([str(abc), "--out", str(out1), "--archive", str(rec)] + common) == 0
+    seed_a = rec / "0_sac_s0"
+    assert sorted(p.name for p in seed_a.iterdir()) == [".hydra", "metrics.csv.gz"]
+    table = pd.read_csv(seed_a / "metrics.csv.gz")
+    assert list(table.columns) == ["episode", "env_step", "success"]
+    assert table["success"].tolist() == A and table["env_step"].tolist() == [100 * (i + 1) for i in range(8)]
+    first = (seed_a / "metrics.csv.gz").read_bytes()
+    assert gzip.decompress(first).startswith(b"episode,env_step,success\n1,100,0\n")
+
+    assert figures_main([str(rec), "--out", str(out2), "--archive", str(rec)] + common) == 0
+    assert (seed_a / "metrics.csv.gz").read_bytes() == first          # archiving again: same bytes
+    assert (out2 / "exp_summary.csv").read_text() == (out1 / "exp_summary.csv").read_text()
+
+    # the records beside the live folders they came from, plus a fourth seed run elsewhere
+    write_run(tmp_path / "later" / "sac_s3", ["algo=sac", "budget=smoke", "seed=3"], [1, 1, 1, 1])
+    capsys.readouterr()
+    assert figures_main([str(rec), str(abc), str(tmp_path / "later"), "--out", str(out3)] + common) == 0
+    err, outtext = capsys.readouterr()[::-1]
+    assert err.count("are the same run (config and seed); counted once") == 3
+    assert "sac: 4 seed(s) (0, 1, 2, 3)" in outtext
+    summary = pd.read_csv(out3 / "exp_summary.csv").set_index("variant")
+    assert summary.loc["sac", "n_seeds"] == 4 and summary.loc["sac", "n_solved"] == 3
 
 
 def test_cli_paper_figures(tmp_path, capsys):

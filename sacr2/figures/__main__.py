@@ -30,6 +30,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap.add_argument("--paper", action="store_true",
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
+    ap.add_argument("--archive", default=None, metavar="DIR",
+                    help="also write each run's result record (episode outcomes and config, a few tens of kB, "
+                         "to commit) to DIR/<run folder name>/; records are run folders for this command")
     ap.add_argument("--rerun", action="store_true",
                     help="also write NAME.rbl and print the rerun command comparing the runs' recordings")
     args = ap.parse_args(argv)
@@ -62,6 +65,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             curves = [variant_curve(v, args.window, args.points) for v in variants]
             written.append(plot_panels([(title or "", curves)], out / f"{args.name}.png", window=args.window))
             written += write_tables(variants, out, args.name, args.window, args.threshold, title, args.reps).values()
+        if args.archive:
+            from .archive import archive_runs
+
+            written += archive_runs(runs, args.archive)
         if args.rerun:
             from .compare import rerun_command, write_blueprint
             import shlex

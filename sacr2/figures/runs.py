@@ -1,7 +1,8 @@
 """Run folders: finding them, reading them, and grouping seeds into variants.
 
 A run folder is any folder holding ``metrics.csv`` and ``.hydra/config.yaml`` (a single run under
-``outputs/train/...`` or one job of a multirun sweep under ``multirun/<date>/<n>_<algo>_s<seed>/``).
+``outputs/train/...`` or one job of a multirun sweep under ``multirun/<date>/<n>_<algo>_s<seed>/``),
+or ``metrics.csv.gz`` in place of ``metrics.csv`` (a result record, see :mod:`.archive`).
 A *variant* is the set of runs whose resolved configs are equal once the seed and the keys that
 cannot change what is learnt (logging, device, threads, checkpoint cadence) are left out.
 """
@@ -17,6 +18,7 @@ import pandas as pd
 import yaml
 
 METRICS = "metrics.csv"
+METRICS_FILES = (METRICS, METRICS + ".gz")    # a live run's, then a result record's
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
@@ -110,8 +112,12 @@ def is_ignored(key: str) -> bool:
     return any(key == k or (k.endswith(".") and key.startswith(k)) for k in IGNORED_KEYS)
 
 
+def metrics_file(path: Path) -> Path | None:
+    return next((path / m for m in METRICS_FILES if (path / m).is_file()), None)
+
+
 def is_run_dir(path: Path) -> bool:
-    return (path / METRICS).is_file() and (path / CONFIG).is_file()
+    return metrics_file(path) is not None and (path / CONFIG).is_file()
 
 
 def find_run_dirs(paths: Iterable[str | Path]) -> list[Path]:
@@ -122,7 +128,8 @@ def find_run_dirs(paths: Iterable[str | Path]) -> list[Path]:
             raise FiguresError(f"{p}: no such file or directory")
         if p.is_file():
             p = p.parent
-        dirs = [p] if is_run_dir(p) else sorted({m.parent for m in p.rglob(METRICS) if is_run_dir(m.parent)})
+        dirs = [p] if is_run_dir(p) else sorted({m.parent for name in METRICS_FILES for m in p.rglob(name)
+                                                 if is_run_dir(m.parent)})
         if not dirs:
             raise FiguresError(f"{p}: no run folder here (a folder with {METRICS} and {CONFIG})")
         found += [d for d in dirs if d not in found]
@@ -130,24 +137,25 @@ def find_run_dirs(paths: Iterable[str | Path]) -> list[Path]:
 
 
 def read_metrics(path: Path) -> pd.DataFrame:
-    """metrics.csv, checked: the required columns, numbers, success in {0, 1}, env_step not decreasing."""
+    """metrics.csv (or .csv.gz), checked: the required columns, numbers, success in {0, 1}, env_step
+    not decreasing."""
     try:
         df = pd.read_csv(path)
     except Exception as e:  # pandas raises several types (EmptyDataError, ParserError, ...)
-        raise FiguresError(f"{path}: malformed metrics.csv ({str(e).splitlines()[0] if str(e) else type(e).__name__})")
+        raise FiguresError(f"{path}: malformed {path.name} ({str(e).splitlines()[0] if str(e) else type(e).__name__})")
     missing = [c for c in REQUIRED_COLUMNS if c not in df.columns]
     if missing:
-        raise FiguresError(f"{path}: malformed metrics.csv (missing column {', '.join(missing)})")
+        raise FiguresError(f"{path}: malformed {path.name} (missing column {', '.join(missing)})")
     for c in REQUIRED_COLUMNS:
         values = pd.to_numeric(df[c], errors="coerce")
         if values.isna().any():
             row = int(values.isna().to_numpy().argmax()) + 2  # +1 header, +1 one-based
-            raise FiguresError(f"{path}: malformed metrics.csv (line {row}: {c}={df[c].iloc[row - 2]!r} is not a number)")
+            raise FiguresError(f"{path}: malformed {path.name} (line {row}: {c}={df[c].iloc[row - 2]!r} is not a number)")
         df[c] = values
     if not df["success"].isin([0, 1]).all():
-        raise FiguresError(f"{path}: malformed metrics.csv (success must be 0 or 1)")
+        raise FiguresError(f"{path}: malformed {path.name} (success must be 0 or 1)")
     if (np.diff(df["env_step"].to_numpy()) < 0).any():
-        raise FiguresError(f"{path}: malformed metrics.csv (env_step decreases)")
+        raise FiguresError(f"{path}: malformed {path.name} (env_step decreases)")
     return df
 
 
@@ -165,19 +173,29 @@ def load_run(path: str | Path) -> Run:
         if not isinstance(loaded, list):
             raise FiguresError(f"{path / OVERRIDES}: malformed overrides (not a list)")
         overrides = [str(o) for o in loaded]
-    return Run(path=path, config=config, overrides=overrides, metrics=read_metrics(path / METRICS))
+    return Run(path=path, config=config, overrides=overrides, metrics=read_metrics(metrics_file(path)))
 
 
 def load_runs(paths: Iterable[str | Path], *, warn=print) -> list[Run]:
-    """All runs under ``paths``. Runs with no finished episode yet are left out, with a note."""
+    """All runs under ``paths``. Runs with no finished episode yet are left out, with a note.
+
+    One run found twice (same config and seed: a run folder and its result record) counts once,
+    as the copy with more episodes."""
     paths = list(paths)
-    runs = []
+    runs: dict[tuple, Run] = {}
     for d in find_run_dirs(paths):
         run = load_run(d)
         if len(run.metrics) == 0:
-            warn(f"note: {d / METRICS} has no episode yet; left out")
+            warn(f"note: {metrics_file(d)} has no episode yet; left out")
             continue
-        runs.append(run)
+        key = (config_key(run), _hashable(run.seed))
+        if key in runs:
+            kept, dropped = sorted((runs[key], run), key=lambda r: -len(r.metrics))
+            warn(f"note: {kept.path} and {dropped.path} are the same run (config and seed); "
+                 f"counted once, as {kept.path} ({len(kept.metrics)} episodes)")
+            run = kept
+        runs[key] = run
+    runs = list(runs.values())
     if not runs:
         raise FiguresError(f"{', '.join(map(str, paths))}: no run with a finished episode")
     return runs
