@@ -1,0 +1,6 @@
+- variant=sac
+- seed=1
+- +experiment=no_demos
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False

@@ -1,0 +1,6 @@
+- variant=sacr2_no_demo
+- seed=2
+- +experiment=no_demos
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
