@@ -267,7 +267,7 @@ def test_cli_writes_png_and_tables(abc, tmp_path, capsys):
 
 
 def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp_path, capsys):
-    import gzip
+    import lzma
 
     import pandas as pd
 
@@ -275,15 +275,15 @@ def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp
     common = ["--name", "exp", "--window", "4", "--reps", "50"]
     assert figures_main([str(abc), "--out", str(out1), "--archive", str(rec)] + common) == 0
     seed_a = rec / "0_sac_s0"
-    assert sorted(p.name for p in seed_a.iterdir()) == [".hydra", "metrics.csv.gz"]
-    table = pd.read_csv(seed_a / "metrics.csv.gz")
+    assert sorted(p.name for p in seed_a.iterdir()) == [".hydra", "metrics.csv.xz"]
+    table = pd.read_csv(seed_a / "metrics.csv.xz")
     assert list(table.columns) == ["episode", "env_step", "success"]
     assert table["success"].tolist() == A and table["env_step"].tolist() == [100 * (i + 1) for i in range(8)]
-    first = (seed_a / "metrics.csv.gz").read_bytes()
-    assert gzip.decompress(first).startswith(b"episode,env_step,success\n1,100,0\n")
+    first = (seed_a / "metrics.csv.xz").read_bytes()
+    assert lzma.decompress(first).startswith(b"episode,env_step,success\n1,100,0\n")
 
     assert figures_main([str(rec), "--out", str(out2), "--archive", str(rec)] + common) == 0
-    assert (seed_a / "metrics.csv.gz").read_bytes() == first          # archiving again: same bytes
+    assert (seed_a / "metrics.csv.xz").read_bytes() == first          # archiving again: same bytes
     assert (out2 / "exp_summary.csv").read_text() == (out1 / "exp_summary.csv").read_text()
 
     # the records beside the live folders they came from, plus a fourth seed run elsewhere

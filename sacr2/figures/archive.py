@@ -2,29 +2,28 @@
 
 A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of MB); its figures
 need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
-``DEST/<run folder name>/metrics.csv.gz`` (episode, env_step, success) and ``.hydra/`` (config and
+``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success) and ``.hydra/`` (config and
 overrides): itself a run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that
 seeds run on different machines or days can be drawn together (``python -m sacr2.figures
 docs/results/runs/sota multirun/sota``; a run present in both is counted once).
 """
 from __future__ import annotations
 
-import gzip
-import io
+import lzma
 import shutil
 from pathlib import Path
 from typing import Sequence
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, Run
 
-ARCHIVED = "metrics.csv.gz"
+ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 
 
 def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
     """One record per run under ``dest``; the written folders, in the order of ``runs``.
 
-    The gzip header carries no time stamp and the CSV no float noise, so archiving the same
-    run again writes the same bytes (git sees no change)."""
+    xz stores no time stamp and the CSV no float noise, so archiving the same run again writes
+    the same bytes (git sees no change)."""
     dest = Path(dest)
     written = []
     for run in runs:
@@ -34,11 +33,8 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
         text = run.metrics[list(REQUIRED_COLUMNS)].astype("int64").to_csv(index=False)
-        buf = io.BytesIO()
-        with gzip.GzipFile(fileobj=buf, mode="wb", mtime=0, filename="") as gz:
-            gz.write(text.encode())
         tmp = folder / (ARCHIVED + ".tmp")
-        tmp.write_bytes(buf.getvalue())
+        tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
         tmp.replace(folder / ARCHIVED)      # an interrupted write leaves the old record whole
         written.append(folder)
     return written

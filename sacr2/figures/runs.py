@@ -2,7 +2,7 @@
 
 A run folder is any folder holding ``metrics.csv`` and ``.hydra/config.yaml`` (a single run under
 ``outputs/train/...`` or one job of a multirun sweep under ``multirun/<date>/<n>_<algo>_s<seed>/``),
-or ``metrics.csv.gz`` in place of ``metrics.csv`` (a result record, see :mod:`.archive`).
+or ``metrics.csv.xz`` in place of ``metrics.csv`` (a result record, see :mod:`.archive`).
 A *variant* is the set of runs whose resolved configs are equal once the seed and the keys that
 cannot change what is learnt (logging, device, threads, checkpoint cadence) are left out.
 """
@@ -18,7 +18,7 @@ import pandas as pd
 import yaml
 
 METRICS = "metrics.csv"
-METRICS_FILES = (METRICS, METRICS + ".gz")    # a live run's, then a result record's
+METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result record's
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
@@ -137,7 +137,7 @@ def find_run_dirs(paths: Iterable[str | Path]) -> list[Path]:
 
 
 def read_metrics(path: Path) -> pd.DataFrame:
-    """metrics.csv (or .csv.gz), checked: the required columns, numbers, success in {0, 1}, env_step
+    """metrics.csv (or .csv.xz), checked: the required columns, numbers, success in {0, 1}, env_step
     not decreasing."""
     try:
         df = pd.read_csv(path)
