@@ -149,7 +149,7 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
                        pass being work any loop does
     loop_overhead_env  the stricter one, updates left out: t_loop_step / t_raw_step - 1 (the
                        policy's forward pass, staging and per-episode logs against bare env.step)
-Both are medians over rounds of the round's ratio; the rates are medians over rounds.
+    All three are medians over rounds of the round's ratio; the rates are medians over rounds.
     """
     out: dict = {"env_steps_per_s": {"raw": None, "loop": None}, "loop_overhead": None,
                  "loop_overhead_acting": None, "loop_overhead_env": None, "loop_overhead_method": None}
