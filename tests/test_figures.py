@@ -297,6 +297,16 @@ def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp
     assert summary.loc["sac", "n_seeds"] == 4 and summary.loc["sac", "n_solved"] == 3
 
 
+def test_paper_load_reads_whichever_of_its_paths_exist(abc, tmp_path):
+    notes = []
+    both = os.pathsep.join([str(abc), str(tmp_path / "not_yet")])
+    (v,) = paper.load(both, missing_ok=True, warn=notes.append)
+    assert v.seeds == [0, 1, 2] and any("not_yet: no such folder; left out" in n for n in notes)
+    assert paper.load(str(tmp_path / "not_yet"), missing_ok=True, warn=notes.append) == []
+    with pytest.raises(F.FiguresError, match="no such file or directory"):
+        paper.load(both)                   # without missing_ok a wrong path is the user's error
+
+
 def test_cli_paper_figures(tmp_path, capsys):
     for seed in (0, 1):
         write_run(tmp_path / "runs" / f"sac_s{seed}", ["algo=sac", f"seed={seed}"], A)

@@ -123,11 +123,17 @@ def resolve(path: str | Path) -> Path:
 def load(paths: str | Path | Sequence[str | Path], group_by: Sequence[str] | None = None, warn=print,
          missing_ok: bool = False) -> list[Variant]:
     """Variants of every run under ``paths`` (a path, an ``os.pathsep``-separated string, or a list).
-    ``missing_ok``: no runs there is a printed note and no variants, not an error."""
+    ``missing_ok``: a path that does not exist, or no runs at all, is a printed note, not an error
+    (the notebook's default reads the committed records and ``multirun``, whichever are there)."""
     if isinstance(paths, (str, Path)):
         paths = [p for p in str(paths).split(os.pathsep) if p]
+    paths = [resolve(p) for p in paths]
+    if missing_ok:
+        for p in (p for p in paths if not p.exists()):
+            warn(f"note: {p}: no such folder; left out")
+        paths = [p for p in paths if p.exists()] or paths[:1]
     try:
-        variants = group_runs(load_runs([resolve(p) for p in paths], warn=warn), group_by)
+        variants = group_runs(load_runs(paths, warn=warn), group_by)
     except FiguresError as e:
         if not missing_ok or "malformed" in str(e):
             raise
