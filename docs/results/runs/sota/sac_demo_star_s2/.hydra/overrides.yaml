@@ -1,0 +1,6 @@
+- variant=sac_demo_star
+- seed=2
+- +experiment=sota
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False

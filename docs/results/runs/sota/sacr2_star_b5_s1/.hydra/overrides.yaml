@@ -1,0 +1,6 @@
+- variant=sacr2_star_b5
+- seed=1
+- +experiment=sota
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
