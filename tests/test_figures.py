@@ -296,6 +296,14 @@ def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp
     summary = pd.read_csv(out3 / "exp_summary.csv").set_index("variant")
     assert summary.loc["sac", "n_seeds"] == 4 and summary.loc["sac", "n_solved"] == 3
 
+    # another run under a record's name is refused before anything is written
+    other = write_run(tmp_path / "elsewhere" / "0_sac_s0", ["algo=sac", "budget=smoke", "seed=7"], [1, 1])
+    assert figures_main([str(other), "--out", str(out3), "--archive", str(rec)] + common) == 2
+    assert "holds another run" in capsys.readouterr().err
+    assert (seed_a / "metrics.csv.xz").read_bytes() == first
+    assert figures_main([str(abc), str(other), "--out", str(out3), "--archive", str(tmp_path / "new")] + common) == 2
+    assert "would both be" in capsys.readouterr().err and not (tmp_path / "new").exists()
+
 
 def test_paper_load_reads_whichever_of_its_paths_exist(abc, tmp_path):
     notes = []

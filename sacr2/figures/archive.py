@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 from typing import Sequence
 
-from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, Run
+from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, config_key, is_run_dir, load_run
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 
@@ -25,6 +25,19 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
     xz stores no time stamp and the CSV no float noise, so archiving the same run again writes
     the same bytes (git sees no change)."""
     dest = Path(dest)
+    # a record is never overwritten by another run's (two sweeps' 0_sac_s0, say): check all first
+    names: dict[str, Run] = {}
+    for run in runs:
+        other = names.setdefault(run.path.name, run)
+        if other is not run:
+            raise FiguresError(f"--archive: {other.path} and {run.path} would both be {dest / run.path.name}; "
+                               "archive them to different folders")
+        there = dest / run.path.name
+        if is_run_dir(there) and there.resolve() != run.path.resolve():
+            old = load_run(there)
+            if (config_key(old), old.seed) != (config_key(run), run.seed):
+                raise FiguresError(f"--archive: {there} holds another run (its config or seed differ from "
+                                   f"{run.path}'s); archive to another folder")
     written = []
     for run in runs:
         folder = dest / run.path.name
