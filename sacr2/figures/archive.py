@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 from typing import Sequence
 
-from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, config_key, is_run_dir, load_run
+from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 
@@ -34,8 +34,7 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
                                "archive them to different folders")
         there = dest / run.path.name
         if is_run_dir(there) and there.resolve() != run.path.resolve():
-            old = load_run(there)
-            if (config_key(old), old.seed) != (config_key(run), run.seed):
+            if run_identity(load_run(there)) != run_identity(run):
                 raise FiguresError(f"--archive: {there} holds another run (its config or seed differ from "
                                    f"{run.path}'s); archive to another folder")
     written = []

@@ -188,7 +188,7 @@ def load_runs(paths: Iterable[str | Path], *, warn=print) -> list[Run]:
         if len(run.metrics) == 0:
             warn(f"note: {metrics_file(d)} has no episode yet; left out")
             continue
-        key = (config_key(run), _hashable(run.seed))
+        key = run_identity(run)
         if key in runs:
             kept, dropped = sorted((runs[key], run), key=lambda r: -len(r.metrics))
             warn(f"note: {kept.path} and {dropped.path} are the same run (config and seed); "
@@ -207,6 +207,11 @@ def config_key(run: Run, group_by: Sequence[str] | None = None) -> tuple:
     if group_by:
         return tuple((k, _hashable(run.flat.get(k))) for k in group_by)
     return tuple(sorted((k, _hashable(v)) for k, v in run.flat.items() if not is_ignored(k)))
+
+
+def run_identity(run: Run) -> tuple:
+    """What makes two run folders the same run: the config that defines it, and the seed."""
+    return config_key(run), _hashable(run.seed)
 
 
 def group_runs(runs: Sequence[Run], group_by: Sequence[str] | None = None) -> list[Variant]:
