@@ -328,6 +328,24 @@ def test_cli_paper_figures(tmp_path, capsys):
     assert "no runs for ablation" in capsys.readouterr().err
 
 
+def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
+    # SAC+Demo +L_n +L_BC of the ablation is also SAC+Demo* of the sota figure: drawing the
+    # ablation's runs must not overwrite sota.png with a one-curve figure
+    for name, ov in {"demo": ["algo=sac_demo"], "ln_bc": ["algo=sac_demo", "algo.nstep.enabled=true",
+                                                          "algo.bc.enabled=true"]}.items():
+        write_run(tmp_path / "runs" / name, ov + ["seed=0"], A)
+    args = [str(tmp_path / "runs"), "--out", str(tmp_path / "out"), "--window", "4", "--reps", "200"]
+    assert figures_main(args + ["--figure", "ablation"]) == 0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "ablation.png", "ablation_aggregate.csv", "ablation_summary.csv", "ablation_summary.md"]
+    assert "SAC+Demo +L_n +L_BC" in (tmp_path / "out" / "ablation_summary.md").read_text()
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as e:
+        figures_main(args + ["--figure", "fig2"])
+    assert e.value.code == 2
+    assert "--figure 'fig2' is not a paper figure; one of: ablation, sota, nodemo, ablation_star" in capsys.readouterr().err
+
+
 def bad(tmp_path, name, text):
     run = write_run(tmp_path / name, ["algo=sac", "seed=0"], A)
     (run / "metrics.csv").write_text(text)

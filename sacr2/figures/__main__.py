@@ -30,6 +30,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap.add_argument("--paper", action="store_true",
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
+    ap.add_argument("--figure", action="append", default=None, metavar="NAME",
+                    help="with --paper, only this paper figure (repeatable); one of: ablation, sota, nodemo, "
+                         "ablation_star. Each writes NAME.png and NAME_summary/_aggregate")
     ap.add_argument("--archive", default=None, metavar="DIR",
                     help="also write each run's result record (episode outcomes and config, a few tens of kB, "
                          "to commit) to DIR/<run folder name>/; records are run folders for this command")
@@ -40,6 +43,13 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
         ap.error("--window must be >= 1")
     if not 0 < args.threshold <= 1:
         ap.error("--threshold must be in (0, 1]")
+    if args.figure:
+        from .paper import FIGURES
+
+        unknown = [f for f in args.figure if f not in FIGURES]
+        if unknown:
+            ap.error(f"--figure {unknown[0]!r} is not a paper figure; one of: {', '.join(FIGURES)}")
+        args.paper = True
     return args
 
 
@@ -55,7 +65,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.paper:
             from . import paper
 
-            for name in paper.FIGURES:
+            for name in args.figure or paper.FIGURES:
                 res = paper.make_figure(variants, name, out, window=args.window, threshold=args.threshold,
                                         points=args.points, reps=args.reps, note=note)
                 if res is not None:
