@@ -224,11 +224,12 @@ def test_paper_figures_select_variants_by_config(tmp_path):
     names = lambda fig, i=0: [n for n, _ in paper.select(variants, paper.FIGURES[fig].panels[i])]  # noqa: E731
     assert names("ablation", 0) == ["SAC+Demo", "SAC+Demo, two buffers"]
     assert names("ablation", 5) == ["SAC+Demo", "SACR2"]
-    # runs in path order (ln_bc < star); a preset and its spelled-out overrides are both SAC+Demo*
-    assert names("sota") == ["SAC+Demo* (sac_demo +L_n +L_BC)", "SAC+Demo* (sac_demo_star)",
-                             "SACR2* (default)", "SACR2* (b=10)"]
+    # a preset and its spelled-out overrides are one variant (the preset's name is a label), and
+    # of one seed one run
+    assert names("sota") == ["SAC+Demo*", "SACR2* (default)", "SACR2* (b=10)"]
+    assert [len(v) for _, v in paper.select(variants, paper.FIGURES["sota"].panels[0])] == [1, 1, 1]
     assert names("nodemo") == ["SAC", "SACR2"]
-    assert names("ablation_star", 0) == ["SAC+Demo* (sac_demo +L_n +L_BC)", "SAC+Demo* (sac_demo_star)"]
+    assert names("ablation_star", 0) == ["SAC+Demo*"]
     notes = []
     assert paper.make_figure(variants_of(tmp_path / "sac"), "sota", tmp_path / "out", note=notes.append) is None
     assert "no runs for sota" in notes[0]

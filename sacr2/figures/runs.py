@@ -24,8 +24,10 @@ OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
 
 # Config keys (dotted, or a prefix ending in ".") that do not define an experiment: how it was run
-# (device, threads, the update compiled or eager: the same mathematics) and what was logged.
-IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "flush_denormal", "algo.compile", "logger.",
+# (device, threads, the update compiled or eager: the same mathematics), what was logged, and the
+# preset's name (a label: algo=sac_demo with L_n and L_BC spelled out is algo=sac_demo_star, and
+# their runs of one seed write the same metrics.csv, byte for byte).
+IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "flush_denormal", "algo.compile", "algo.name", "logger.",
                 "hydra.", "train.checkpoint_every", "train.log_every", "train.success_window")
 
 
