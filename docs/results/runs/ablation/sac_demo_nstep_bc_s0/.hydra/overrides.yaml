@@ -1,0 +1,6 @@
+- variant=sac_demo_nstep_bc
+- seed=0
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False

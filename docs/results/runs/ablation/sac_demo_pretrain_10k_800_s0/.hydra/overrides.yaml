@@ -1,0 +1,6 @@
+- variant=sac_demo_pretrain_10k_800
+- seed=0
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
