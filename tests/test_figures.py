@@ -131,7 +131,9 @@ def test_steps_to_threshold_solved_and_final_success(abc):
     assert t.last_env_step_min == 400 and t.last_env_step_max == 800
     assert t.steps_to_90_per_seed == "600 200 -"
     md = F.summary_markdown(F.summary_table([v], 4, 0.9), 4, 0.9)
-    assert "| sac | 3 | 2/3 | 400 ± 200 (2/3) | 0.250 ± 0.250 |" in md
+    # lengths 100, 50, 100: mean 83.33; sample std 28.87, / sqrt(3) = 16.67
+    assert t.final_length_mean == pytest.approx(250 / 3) and t.final_length_se == pytest.approx(50 / 3)
+    assert "| sac | 3 | 2/3 | 400 ± 200 (2/3) | 0.250 ± 0.250 | 83.3 ± 16.7 |" in md
 
 
 def test_a_lucky_first_episode_is_not_solved(tmp_path):
@@ -278,10 +280,10 @@ def test_result_records_redraw_the_same_tables_and_merge_with_new_seeds(abc, tmp
     seed_a = rec / "0_sac_s0"
     assert sorted(p.name for p in seed_a.iterdir()) == [".hydra", "metrics.csv.xz"]
     table = pd.read_csv(seed_a / "metrics.csv.xz")
-    assert list(table.columns) == ["episode", "env_step", "success"]
+    assert list(table.columns) == ["episode", "env_step", "success", "length"]
     assert table["success"].tolist() == A and table["env_step"].tolist() == [100 * (i + 1) for i in range(8)]
     first = (seed_a / "metrics.csv.xz").read_bytes()
-    assert lzma.decompress(first).startswith(b"episode,env_step,success\n1,100,0\n")
+    assert lzma.decompress(first).startswith(b"episode,env_step,success,length\n1,100,0,100\n")
 
     assert figures_main([str(rec), "--out", str(out2), "--archive", str(rec)] + common) == 0
     assert (seed_a / "metrics.csv.xz").read_bytes() == first          # archiving again: same bytes

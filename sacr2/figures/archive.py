@@ -2,7 +2,7 @@
 
 A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of MB); its figures
 need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
-``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success) and ``.hydra/`` (config and
+``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length) and ``.hydra/`` (config and
 overrides): itself a run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that
 seeds run on different machines or days can be drawn together (``python -m sacr2.figures
 docs/results/runs/sota multirun/sota``; a run present in both is counted once).
@@ -17,6 +17,7 @@ from typing import Sequence
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
+KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length")    # length: for the summary's final episode length
 
 
 def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
@@ -44,7 +45,8 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         for part in (CONFIG, OVERRIDES):
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
-        text = run.metrics[list(REQUIRED_COLUMNS)].astype("int64").to_csv(index=False)
+        kept = [c for c in KEPT_COLUMNS if c in run.metrics]
+        text = run.metrics[kept].astype("int64").to_csv(index=False)
         tmp = folder / (ARCHIVED + ".tmp")
         tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
         tmp.replace(folder / ARCHIVED)      # an interrupted write leaves the old record whole

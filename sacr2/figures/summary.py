@@ -9,6 +9,8 @@ Definitions (per seed, then over the seeds of a variant):
   episodes), so one lucky first episode is not "90%". A seed that never gets there has none.
 * **solved**: the seed reached the threshold (as above).
 * **final success**: the mean success of the last ``window`` episodes (all of them if fewer).
+* **final episode length**: the mean length (env steps) of those episodes, when the runs record
+  lengths: how fast the learnt policy succeeds, which a reward bonus per step can trade away.
 * **AUC**: the area under the seed's rolling-success curve (as plotted) from 0 to a horizon,
   divided by the horizon: 1 = succeeding from the first step, 0 = never. The horizon is the same
   for all variants compared (the shortest run's last step), so the numbers are comparable.
@@ -39,6 +41,13 @@ def final_success(run: Run, window: int = 100) -> float:
     return float(run.success[-window:].mean())
 
 
+def final_length(run: Run, window: int = 100) -> float:
+    """Mean length of the last ``window`` episodes; NaN for a run that does not record lengths."""
+    if "length" not in run.metrics:
+        return float("nan")
+    return float(run.metrics["length"].to_numpy(dtype=float)[-window:].mean())
+
+
 def auc(run: Run, horizon: float, window: int = 100) -> float:
     """Normalised area under the rolling-success curve on [0, horizon] (piecewise linear, exact)."""
     if horizon <= 0:
@@ -65,6 +74,8 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
         finals = np.array([final_success(r, window) for r in v.runs])
         s_mean, s_se = mean_se(reached) if len(reached) else (float("nan"), float("nan"))
         f_mean, f_se = mean_se(finals)
+        lengths = np.array([final_length(r, window) for r in v.runs])
+        l_mean, l_se = mean_se(lengths) if not np.isnan(lengths).any() else (float("nan"), float("nan"))
         rows.append({
             "variant": v.label,
             "n_seeds": len(v.runs),
@@ -73,6 +84,8 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
             f"steps_to_{pct}_se": float(s_se),
             "final_success_mean": float(f_mean),
             "final_success_se": float(f_se),
+            "final_length_mean": float(l_mean),
+            "final_length_se": float(l_se),
             "last_env_step_min": min(r.last_step for r in v.runs),
             "last_env_step_max": max(r.last_step for r in v.runs),
             "seeds": " ".join(str(s) for s in v.seeds),
@@ -95,19 +108,22 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
     pct = _pct(threshold)
     lines = [f"## {title}", ""] if title else []
     lines += [
-        f"| variant | seeds | solved | env steps to {pct}% | final success |",
-        "| --- | ---: | ---: | ---: | ---: |",
+        f"| variant | seeds | solved | env steps to {pct}% | final success | final episode length |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
     for _, r in table.iterrows():
         steps = _pm(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
         steps += f" ({r['n_solved']}/{r['n_seeds']})"
         final = _pm(r["final_success_mean"], r["final_success_se"], ".3f")
-        lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} |")
+        length = _pm(r["final_length_mean"], r["final_length_se"], ".1f")
+        lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} "
+                     f"| {length} |")
     lines += [
         "",
         f"Success rate over a rolling window of {window} episodes. *Solved*: the rate over a full window "
         f"reached {pct}%. *Env steps to {pct}%*: mean ± s.e. over the seeds that reached it (how many in "
-        f"brackets). *Final success*: mean of the last {window} episodes, mean ± s.e. over seeds.",
+        f"brackets). *Final success*: mean of the last {window} episodes, mean ± s.e. over seeds; "
+        f"*final episode length*: their mean length in env steps, likewise.",
         "",
     ]
     return "\n".join(lines)
