@@ -1,0 +1,6 @@
+- variant=sacr2
+- seed=2
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
