@@ -1,0 +1,6 @@
+- variant=sacr2
+- seed=3
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
