@@ -346,7 +346,8 @@ def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         figures_main(args + ["--figure", "fig2"])
     assert e.value.code == 2
-    assert "--figure 'fig2' is not a paper figure; one of: ablation, sota, nodemo, ablation_star" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--figure 'fig2' is not a paper figure; one of: ablation, sota, nodemo, ablation_star" in err
 
 
 def bad(tmp_path, name, text):
