@@ -31,7 +31,7 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
     ap.add_argument("--figure", action="append", default=None, metavar="NAME",
-                    help="with --paper, only this paper figure (repeatable); one of: ablation, sota, nodemo, "
+                    help="only this paper figure (repeatable; implies --paper): one of ablation, sota, nodemo, "
                          "ablation_star. Each writes NAME.png and NAME_summary/_aggregate")
     ap.add_argument("--archive", default=None, metavar="DIR",
                     help="also write each run's result record (episode outcomes and config, a few tens of kB, "
