@@ -1,0 +1,6 @@
+- variant=sac_demo_reset
+- seed=1
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
+- logger.progress=False
