@@ -20,6 +20,6 @@ from .summary import (aggregate_table, auc, final_length, final_success, iqm, iq
 __all__ = [
     "Curve", "FiguresError", "Run", "Variant", "aggregate_table", "archive_runs", "auc", "common_grid", "common_overrides",
     "final_length", "final_success", "find_run_dirs", "group_runs", "iqm", "iqm_ci", "label_variants", "load_run",
-    "load_runs", "matches", "mean_se", "plot_panels", "rolling_success", "run_curve", "seed_matrix", "steps_to_threshold",
-    "summary_markdown", "summary_table", "variant_curve", "write_tables",
+    "load_runs", "matches", "mean_se", "plot_panels", "rolling_success", "run_curve", "seed_matrix",
+    "steps_to_threshold", "summary_markdown", "summary_table", "variant_curve", "write_tables",
 ]

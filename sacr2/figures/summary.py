@@ -74,8 +74,7 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
         finals = np.array([final_success(r, window) for r in v.runs])
         s_mean, s_se = mean_se(reached) if len(reached) else (float("nan"), float("nan"))
         f_mean, f_se = mean_se(finals)
-        lengths = np.array([final_length(r, window) for r in v.runs])
-        l_mean, l_se = mean_se(lengths) if not np.isnan(lengths).any() else (float("nan"), float("nan"))
+        l_mean, l_se = mean_se([final_length(r, window) for r in v.runs])    # NaN if any run lacks lengths
         rows.append({
             "variant": v.label,
             "n_seeds": len(v.runs),
