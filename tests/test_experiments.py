@@ -14,8 +14,27 @@ def _compose(*overrides):
         return compose("config", overrides=list(overrides), return_hydra_config=True)
 
 
-def test_the_four_paper_figures_have_an_experiment():
-    assert set(EXPERIMENTS) == {"ablation", "sota", "no_demos", "ablation_star"}
+PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
+HORIZON_STUDY = {"sota_fast", "sota_b1"}  # docs/horizon.md
+
+
+def test_the_four_paper_figures_and_the_horizon_study_have_an_experiment():
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY
+
+
+def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default_ones():
+    fast = _compose("+experiment=sota_fast", "variant=sacr2_star_b1")
+    assert fast.demo.planner.goal_depth == 0.03 and fast.algo.rewards.bonus == 1.0
+    assert _compose("+experiment=sota_fast", "variant=sacr2_star_b5_2000").demo.count == 2000
+    assert _compose("+experiment=sota_fast", "variant=sacr2_star_bauto").algo.rewards.bonus == "auto"
+    b1 = _compose("+experiment=sota_b1", "variant=sacr2_star_b1")
+    assert b1.demo.planner.goal_depth is None and b1.algo.rewards.bonus == 1.0
+    # the only differences from sota's b = 5 are the bonus and where the runs go
+    b5 = _compose("+experiment=sota", "variant=sacr2_star_b5")
+    assert OmegaConf.to_container(b1.demo) == OmegaConf.to_container(b5.demo)
+    a, b = OmegaConf.to_container(b1.algo), OmegaConf.to_container(b5.algo)
+    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
+    assert a == b
 
 
 @pytest.mark.parametrize("name", EXPERIMENTS)

@@ -21,3 +21,5 @@ planner:
   v_max: 0.6            # rad/s; the +-0.1 rad/step delta controller saturates near 0.7 rad/s
   a_max: 4.0            # rad/s^2
   dt: 0.05              # s, the env's control period (20 Hz)
+  goal_depth: null      # m inside the ball's near surface for the IK goal; null: its centre (planner_fast: 0.03)
+  goal_samples: 1       # aim points tried with goal_depth; the quickest IK goal is kept (planner_fast: 32)

@@ -1,6 +1,8 @@
 """Generate a demo file from a task config and a demo config (conf/demo/planner.yaml)."""
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -52,12 +54,19 @@ def generation_params(demo: Mapping, task: Mapping) -> dict[str, Any]:
 
 
 def default_demo_path(demo: Mapping, task: Mapping) -> Path:
-    """outputs/demos/<env>_<robot>_r<radius>_box<low,high>_T<steps>_n<count>_s<seed>.h5 (relative to cwd)."""
+    """outputs/demos/<env>_<robot>_r<radius>_box<low,high>_T<steps>_n<count>_s<seed>[_p<hash>].h5
+    (relative to cwd). Planner settings other than PlannerConfig's defaults add ``_p`` and a hash
+    of them, so demo sets planned differently (demo=planner_fast) never share a file."""
     p = generation_params(demo, task)
     box = ",".join(f"{v:g}" for v in p["target_low"] + p["target_high"])
     name = (f"{p['env_id']}_{p['robot']}_r{p['target_radius']:g}_box{box}_T{p['max_episode_steps']}"
-            f"_n{p['count']}_s{p['seed']}.h5")
-    return DEFAULT_DIR / name
+            f"_n{p['count']}_s{p['seed']}")
+    defaults = {k: v for k, v in vars(PlannerConfig()).items() if k != "seed"}
+    changed = {k: v for k, v in p["planner"].items() if v != defaults.get(k)}
+    if changed:
+        key = json.dumps(changed, sort_keys=True).encode()
+        name += f"_p{hashlib.sha256(key).hexdigest()[:8]}"
+    return DEFAULT_DIR / f"{name}.h5"
 
 
 def resolve_path(demo: Mapping, task: Mapping) -> Path:

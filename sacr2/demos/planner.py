@@ -33,6 +33,14 @@ class PlannerConfig:
     v_max: float = 0.6  # rad/s; pd_joint_delta_pos saturates (+-0.1 rad per step) near 0.7 rad/s
     a_max: float = 4.0  # rad/s^2
     dt: float = 0.05  # s, control period of the env (20 Hz)
+    # m inside the ball's near surface (on the line from the start TCP to the centre) for the IK
+    # goal; None: the ball's centre. Success is the TCP entering the ball, so the centre is
+    # ball_radius - goal_depth further than a reach needs (conf/demo/planner_fast.yaml).
+    goal_depth: float | None = None
+    # With goal_depth: aim points tried on the sphere goal_depth inside the ball (the nearest one
+    # first, the others on the hemisphere facing the start TCP); the IK goal kept is the one the
+    # arm reaches first, the smallest max_i |q_i - q_start,i| (every joint has the same speed limit).
+    goal_samples: int = 1
     seed: int = 0
 
 
@@ -180,10 +188,53 @@ class MotionPlanner:
         dense = geo(np.linspace(0.0, 1.0, max(2, 10 * n_grid)))
         return q, qd, dense
 
-    def plan(self, q_start: np.ndarray, target: np.ndarray) -> Plan | None:
-        """Plan from q_start to a configuration whose TCP is at target; None if IK or planning fail."""
+    def aim_point(self, q_start: np.ndarray, target: np.ndarray, radius: float = 0.0) -> np.ndarray:
+        """The IK goal for a ball of ``radius`` at ``target``: its centre, or with ``goal_depth`` the
+        point ``goal_depth`` inside its surface that is nearest the start TCP."""
+        target = np.asarray(target, float)
+        if self.cfg.goal_depth is None or radius <= 0.0:
+            return target
+        if not 0.0 <= self.cfg.goal_depth <= radius:
+            raise ValueError(f"demo.planner.goal_depth={self.cfg.goal_depth} is invalid: expected 0 <= goal_depth "
+                             f"<= the ball's radius {radius}")
+        away = self.robot.tcp_position(np.asarray(q_start, float)) - target
+        dist = float(np.linalg.norm(away))
+        depth_from_centre = radius - self.cfg.goal_depth
+        if dist <= depth_from_centre:  # the TCP starts deeper than the goal already
+            return target
+        return target + away * (depth_from_centre / dist)
+
+    def goal(self, q_start: np.ndarray, target: np.ndarray, radius: float = 0.0) -> np.ndarray | None:
+        """The IK goal configuration: for the aim point, or the quickest of goal_samples aim points."""
+        near = self.aim_point(q_start, target, radius)
+        if self.cfg.goal_samples <= 1 or self.cfg.goal_depth is None or radius <= 0.0:
+            return self.ik(near, q_start)
+        target = np.asarray(target, float)
+        axis = near - target
+        rho = float(np.linalg.norm(axis))
+        best, best_cost = None, np.inf
+        for k in range(self.cfg.goal_samples):
+            if k == 0 or rho == 0.0:
+                aim = near
+            else:
+                d = self.rng.normal(size=3)
+                d /= np.linalg.norm(d)
+                if d @ axis < 0:
+                    d = -d
+                aim = target + rho * d
+            q = self._dls(aim, np.array(q_start, float), q_start)
+            if q is None or self.robot.in_collision(q):
+                continue
+            cost = float(np.max(np.abs(q - q_start)))
+            if cost < best_cost:
+                best, best_cost = q, cost
+        return best if best is not None else self.ik(near, q_start)
+
+    def plan(self, q_start: np.ndarray, target: np.ndarray, radius: float = 0.0) -> Plan | None:
+        """Plan from q_start to a configuration whose TCP is at the aim point for a ball of
+        ``radius`` at ``target`` (its centre unless ``goal_depth`` is set); None if IK or planning fail."""
         q_start = np.asarray(q_start, float)
-        q_goal = self.ik(target, q_start)
+        q_goal = self.goal(q_start, target, radius)
         if q_goal is None:
             return None
         found = self.path(q_start, q_goal)

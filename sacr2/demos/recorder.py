@@ -105,7 +105,7 @@ class DemoRecorder:
         self.env.reset(seed=int(seed))
         q = self._qpos()
         target = self.base.target.pose.p[0].cpu().numpy().astype(np.float64)
-        plan = self.planner.plan(q, target)
+        plan = self.planner.plan(q, target, float(getattr(self.base, "target_radius", 0.0)))
         if plan is None:
             return False, 0, None
         success, steps = False, 0
@@ -114,7 +114,11 @@ class DemoRecorder:
             a = delta_action(plan.q[i], plan.qd[i], q, delta_max=self.delta_max, velocity_lead=self.velocity_lead)
             _, _, terminated, truncated, info = self.env.step(torch.as_tensor(a, dtype=torch.float32)[None])
             steps = k + 1
-            q = self._qpos()
+            q_prev, q = q, self._qpos()
+            # Saturated actions (a reference faster than the drive) leave the planned, checked path:
+            # check what was executed, so every kept demo is collision-free as run.
+            if not self.planner.segment_free(q_prev, q):
+                break
             if bool(terminated[0]) or bool(truncated[0]):
                 success = bool(info["success"][0])
                 break
