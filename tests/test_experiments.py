@@ -15,7 +15,7 @@ def _compose(*overrides):
 
 
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
-HORIZON_STUDY = {"sota_fast", "sota_b1"}  # docs/horizon.md
+HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast"}  # docs/horizon.md
 
 
 def test_the_four_paper_figures_and_the_horizon_study_have_an_experiment():

@@ -1,7 +1,7 @@
 # Motion-planned demos timed like the agent (SACR2 horizon study, docs/horizon.md): the planner of
 # planner.yaml, aimed just inside the ball instead of at its centre and driven as fast as the
-# action space allows. Mean length 9.0 steps (median 8) on 1000 demos, against the default's 12.6;
-# SAC+Demo*'s successes converge to a median of 8 steps (mean 8.6).
+# action space allows. On the 1000 demos: mean 8.61 steps (median 8, N = 9), against the default's
+# 12.61 (median 12, N = 13); SAC+Demo*'s last 100 episodes succeed in a mean of 8.74 (median 8).
 defaults:
   - planner
   - _self_

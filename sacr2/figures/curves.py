@@ -92,9 +92,12 @@ def variant_curve(variant: Variant, window: int = 100, points: int = 200,
 # --- plotting ------------------------------------------------------------------------------
 
 def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path, *, window: int = 100,
-                title: str | None = None, ncols: int | None = None, panel_size=(6.0, 4.0)) -> Path:
+                title: str | None = None, ncols: int | None = None, panel_size=(6.0, 4.0),
+                kinds: Sequence[str] | None = None) -> Path:
     """One axes per ``(title, curves)``: each curve's mean over seeds with a band of +- one s.e.
-    Written as a PNG with matplotlib's Agg canvas (no display, no global backend change)."""
+    ``kinds[i]`` is ``"success"`` (the default: rolling success rate) or ``"length"`` (the median
+    length of the successful episodes, :mod:`.lengths`). Written as a PNG with matplotlib's Agg
+    canvas (no display, no global backend change)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     n = max(len(panels), 1)
@@ -103,7 +106,8 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
     fig = Figure(figsize=(panel_size[0] * ncols, panel_size[1] * nrows), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
-    for ax, (panel_title, curves) in zip(axes, panels):
+    kinds = list(kinds or ["success"] * len(panels))
+    for ax, (panel_title, curves), kind in zip(axes, panels, kinds):
         for i, c in enumerate(curves):
             color = f"C{i % 10}"
             ax.plot(c.grid, c.mean, color=color, lw=1.6, label=f"{c.label} (n={c.n})")
@@ -111,11 +115,15 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
                 ax.fill_between(c.grid, c.mean - c.se, c.mean + c.se, color=color, alpha=0.2, lw=0)
         ax.set_title(panel_title, fontsize=10)
         ax.set_xlabel("environment steps")
-        ax.set_ylabel(f"success rate (rolling {window} episodes)")
-        ax.set_ylim(-0.02, 1.02)
+        if kind == "length":
+            ax.set_ylabel("length of successful episodes (median, env steps)")
+            ax.set_ylim(bottom=0)
+        else:
+            ax.set_ylabel(f"success rate (rolling {window} episodes)")
+            ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
         if curves:
-            ax.legend(fontsize=8, loc="lower right")
+            ax.legend(fontsize=8, loc="upper left" if kind == "length" else "lower right")
         else:
             ax.text(0.5, 0.5, "no runs", ha="center", va="center", transform=ax.transAxes, color="gray")
     for ax in axes[len(panels):]:

@@ -20,6 +20,7 @@ from typing import Sequence
 import pandas as pd
 
 from .curves import plot_panels, variant_curve
+from .lengths import variant_length_curve
 from .runs import FiguresError, Run, Variant, group_runs, label_variants, load_runs, matches
 from .summary import aggregate_table, summary_markdown, summary_table
 
@@ -54,6 +55,7 @@ class Member:
 class Panel:
     title: str
     members: tuple[Member, ...]
+    kind: str = "success"   # or "length": the median length of the successes (.lengths)
 
 
 @dataclass(frozen=True)
@@ -77,6 +79,29 @@ def _ablations(base: dict, star: str, pretrain: tuple[int, int]) -> list[Panel]:
     ]
 
 
+def _horizon_panels() -> list[Panel]:
+    """Each demo set's SAC+Demo* and SACR2* bonuses: success rate, then the length of the successes."""
+    panels = []
+    for demos, depth in (("default demos (mean 12.6 steps)", lambda v: v is None),
+                         ("demos timed like the agent (mean 8.6 steps)", _positive)):
+        star = {**SAC_DEMO_STAR, "demo.planner.goal_depth": depth}
+        r2 = {**SACR2_STAR, "demo.planner.goal_depth": depth, "algo.rewards.relabel": True,
+              "algo.rewards.horizon": "auto"}
+        members = (Member("SAC+Demo*", star),
+                   *(Member(f"SACR2*, b = {b:g}", {**r2, "algo.rewards.bonus": b, "demo.count": 1000})
+                     for b in (1.0, 5.0, 10.0)),
+                   Member("SACR2*, b = R/(N-1)", {**r2, "algo.rewards.bonus": "auto", "demo.count": 1000}),
+                   Member("SACR2*, b = 5, 2000 demos", {**r2, "algo.rewards.bonus": 5.0, "demo.count": 2000}),
+                   Member("SACR2*, b = 5, N = 9", {**r2, "algo.rewards.bonus": 5.0, "algo.rewards.horizon": 9}))
+        panels += [Panel(f"Success, {demos}", members), Panel(f"Success length, {demos}", members, "length")]
+    r2 = {**NO_DEMO, "algo.rewards.scheme": "sacr2", "algo.rewards.relabel": True}
+    members = (Member("SAC", {**NO_DEMO, "algo.rewards.scheme": "env"}),
+               Member("SACR2, N = 13, b = R/(N-1)", {**r2, "algo.rewards.horizon_no_demo": 13, "algo.rewards.bonus": "auto"}),
+               Member("SACR2, N = 9, b = R/(N-1)", {**r2, "algo.rewards.horizon_no_demo": 9, "algo.rewards.bonus": "auto"}),
+               Member("SACR2, N = 9, b = 1", {**r2, "algo.rewards.horizon_no_demo": 9, "algo.rewards.bonus": 1.0}))
+    return panels + [Panel("Success, no demos", members), Panel("Success length, no demos", members, "length")]
+
+
 FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     PaperFigure("ablation", "Ablations on SAC+Demo (paper fig. 2)", tuple(_ablations(SAC_DEMO, "", (10000, 800)) + [
         Panel("Loss functions", (Member("SAC+Demo", SAC_DEMO),
@@ -95,6 +120,9 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                                     Member("SACR2", {**NO_DEMO, "algo.rewards.scheme": "sacr2"}))),)),
     PaperFigure("ablation_star", "Ablations on SAC+Demo* (paper appendix, fig. 5)",
                 tuple(_ablations(SAC_DEMO_STAR, "*", (20000, 2000)))),
+    # Not a paper figure: the SACR2 horizon study (docs/horizon.md).
+    PaperFigure("horizon", "SACR2's bonus and horizon against the demos' speed (docs/horizon.md)",
+                tuple(_horizon_panels())),
 ]}
 
 
@@ -177,9 +205,11 @@ def make_figure(variants: Sequence[Variant] | Sequence[Run], figure: str | Paper
         for name, v in members:
             drawn.setdefault(id(v), Variant(v.key, v.runs, name))
     out = Path(out)
-    curves = [(title, [variant_curve(v, window, points, label=name) for name, v in members])
-              for title, members in panels]
-    png = plot_panels(curves, out / f"{fig.name}.png", window=window, title=fig.title)
+    curves = [(p.title, [variant_length_curve(v, label=name) if p.kind == "length"
+                         else variant_curve(v, window, points, label=name) for name, v in members])
+              for p, (_, members) in zip(fig.panels, panels)]
+    png = plot_panels(curves, out / f"{fig.name}.png", window=window, title=fig.title,
+                      kinds=[p.kind for p in fig.panels])
     shown = list(drawn.values())
     table = summary_table(shown, window, threshold)
     md = summary_markdown(table, window, threshold, fig.title)

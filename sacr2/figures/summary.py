@@ -11,6 +11,8 @@ Definitions (per seed, then over the seeds of a variant):
 * **final success**: the mean success of the last ``window`` episodes (all of them if fewer).
 * **final episode length**: the mean length (env steps) of those episodes, when the runs record
   lengths: how fast the learnt policy succeeds, which a reward bonus per step can trade away.
+* **final success length**: the median length of the successes among those episodes
+  (:mod:`.lengths`), mean ± s.e. over seeds: the episode length without the failures' 100s.
 * **AUC**: the area under the seed's rolling-success curve (as plotted) from 0 to a horizon,
   divided by the horizon: 1 = succeeding from the first step, 0 = never. The horizon is the same
   for all variants compared (the shortest run's last step), so the numbers are comparable.
@@ -26,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .curves import mean_se, rolling_success, run_curve
+from .lengths import final_success_length
 from .runs import Run, Variant
 
 TOL = 1e-9
@@ -75,6 +78,7 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
         s_mean, s_se = mean_se(reached) if len(reached) else (float("nan"), float("nan"))
         f_mean, f_se = mean_se(finals)
         l_mean, l_se = mean_se([final_length(r, window) for r in v.runs])    # NaN if any run lacks lengths
+        sl_mean, sl_se = mean_se([final_success_length(r, window) for r in v.runs])
         rows.append({
             "variant": v.label,
             "n_seeds": len(v.runs),
@@ -85,6 +89,8 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
             "final_success_se": float(f_se),
             "final_length_mean": float(l_mean),
             "final_length_se": float(l_se),
+            "final_success_length_mean": float(sl_mean),
+            "final_success_length_se": float(sl_se),
             "last_env_step_min": min(r.last_step for r in v.runs),
             "last_env_step_max": max(r.last_step for r in v.runs),
             "seeds": " ".join(str(s) for s in v.seeds),
@@ -107,22 +113,25 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
     pct = _pct(threshold)
     lines = [f"## {title}", ""] if title else []
     lines += [
-        f"| variant | seeds | solved | env steps to {pct}% | final success | final episode length |",
-        "| --- | ---: | ---: | ---: | ---: | ---: |",
+        f"| variant | seeds | solved | env steps to {pct}% | final success | final episode length "
+        "| final success length |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for _, r in table.iterrows():
         steps = _pm(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
         steps += f" ({r['n_solved']}/{r['n_seeds']})"
         final = _pm(r["final_success_mean"], r["final_success_se"], ".3f")
         length = _pm(r["final_length_mean"], r["final_length_se"], ".1f")
+        slength = _pm(r["final_success_length_mean"], r["final_success_length_se"], ".1f")
         lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} "
-                     f"| {length} |")
+                     f"| {length} | {slength} |")
     lines += [
         "",
         f"Success rate over a rolling window of {window} episodes. *Solved*: the rate over a full window "
         f"reached {pct}%. *Env steps to {pct}%*: mean ± s.e. over the seeds that reached it (how many in "
         f"brackets). *Final success*: mean of the last {window} episodes, mean ± s.e. over seeds; "
-        f"*final episode length*: their mean length in env steps, likewise.",
+        f"*final episode length*: their mean length in env steps, likewise; *final success length*: the "
+        f"median length of the successful ones among them, likewise.",
         "",
     ]
     return "\n".join(lines)
