@@ -24,7 +24,8 @@ train:
 logger:
   spawn: false              # true: stream to a live Rerun viewer as well as to run.rrd
   rollout_every: 500        # episodes between logged evaluation rollouts (camera + 3-D); 0 = never
-  progress: auto            # auto: a progress bar only on a terminal; true | false
+  progress: auto            # auto: a progress bar on a terminal, else a log line (console and train.log); true: a bar; false: nothing
+  progress_every_s: 60      # off a terminal: a line every 5% of the budget or this many seconds, whichever comes first
 
 hydra:
   run:

@@ -25,7 +25,7 @@ def test_the_four_paper_figures_and_the_horizon_study_have_an_experiment():
 def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default_ones():
     fast = _compose("+experiment=sota_fast", "variant=sacr2_star_b1")
     assert fast.demo.planner.goal_depth == 0.03 and fast.algo.rewards.bonus == 1.0
-    assert _compose("+experiment=sota_fast", "variant=sacr2_star_b5_2000").demo.count == 2000
+    assert _compose("+experiment=sota_fast", "variant=sacr2_star_b5_3400").demo.count == 3400
     assert _compose("+experiment=sota_fast", "variant=sacr2_star_bauto").algo.rewards.bonus == "auto"
     b1 = _compose("+experiment=sota_b1", "variant=sacr2_star_b1")
     assert b1.demo.planner.goal_depth is None and b1.algo.rewards.bonus == 1.0

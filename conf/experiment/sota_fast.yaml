@@ -8,7 +8,7 @@ defaults:
 hydra:
   sweeper:
     params:
-      variant: sac_demo_star,sacr2_star_b1,sacr2_star_b5,sacr2_star_b10,sacr2_star_bauto,sacr2_star_b5_2000
+      variant: sac_demo_star,sacr2_star_b1,sacr2_star_b5,sacr2_star_b10,sacr2_star_bauto,sacr2_star_b5_3400
       seed: 0,1,2,3
   sweep:
     dir: multirun/sota_fast

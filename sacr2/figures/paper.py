@@ -91,7 +91,7 @@ def _horizon_panels() -> list[Panel]:
                    *(Member(f"SACR2*, b = {b:g}", {**r2, "algo.rewards.bonus": b, "demo.count": 1000})
                      for b in (1.0, 5.0, 10.0)),
                    Member("SACR2*, b = R/(N-1)", {**r2, "algo.rewards.bonus": "auto", "demo.count": 1000}),
-                   Member("SACR2*, b = 5, 2000 demos", {**r2, "algo.rewards.bonus": 5.0, "demo.count": 2000}),
+                   Member("SACR2*, b = 5, 3400 demos", {**r2, "algo.rewards.bonus": 5.0, "demo.count": 3400}),
                    Member("SACR2*, b = 5, N = 9", {**r2, "algo.rewards.bonus": 5.0, "algo.rewards.horizon": 9}))
         panels += [Panel(f"Success, {demos}", members), Panel(f"Success length, {demos}", members, "length")]
     r2 = {**NO_DEMO, "algo.rewards.scheme": "sacr2", "algo.rewards.relabel": True}
