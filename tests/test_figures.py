@@ -237,6 +237,29 @@ def test_paper_figures_select_variants_by_config(tmp_path):
     assert "no runs for sota" in notes[0]
 
 
+def test_horizon_figure_tells_the_demo_sets_and_bonuses_apart(tmp_path):
+    runs = {
+        "star": ["algo=sac_demo_star"], "star_fast": ["algo=sac_demo_star", "demo=planner_fast"],
+        "b1": ["algo=sacr2_star", "algo.rewards.bonus=1"],
+        "b1_fast": ["algo=sacr2_star", "algo.rewards.bonus=1", "demo=planner_fast"],
+        "b5_n9": ["algo=sacr2_star", "algo.rewards.bonus=5", "algo.rewards.horizon=9"],
+        "b5_pool": ["algo=sacr2_star", "algo.rewards.bonus=5", "demo=planner_fast", "demo.count=3400"],
+        "nodemo_n9_b1": ["algo=sac", "algo.rewards.scheme=sacr2", "algo.rewards.horizon_no_demo=9",
+                         "algo.rewards.bonus=1"],
+    }
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["horizon"]
+    picked = lambda i: {n: v.runs[0].path.name for n, v in paper.select(variants, fig.panels[i])}  # noqa: E731
+    assert picked(0) == {"SAC+Demo*": "star", "SACR2*, b = 1": "b1", "SACR2*, b = 5, N = 9": "b5_n9"}
+    assert picked(2) == {"SAC+Demo*": "star_fast", "SACR2*, b = 1": "b1_fast", "SACR2*, b = 5, 3400 demos": "b5_pool"}
+    assert picked(4) == {"SACR2, N = 9, b = 1": "nodemo_n9_b1"}
+    assert [p.kind for p in fig.panels] == ["success", "length"] * 3
+    res = paper.make_figure(variants, "horizon", tmp_path / "out", window=4, reps=100, note=lambda m: None)
+    assert res.png.read_bytes()[:8] == PNG_MAGIC and "final success length" in res.markdown
+
+
 # --- CLI -----------------------------------------------------------------------------------
 
 def test_cli_writes_png_and_tables(abc, tmp_path, capsys):
