@@ -237,6 +237,15 @@ def test_paper_figures_select_variants_by_config(tmp_path):
     assert "no runs for sota" in notes[0]
 
 
+def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert figures_main([str(abc), "--name", "sota", "--window", "4", "--reps", "50"]) == 0
+    assert (tmp_path / "outputs" / "figures" / "sota.png").read_bytes()[:8] == PNG_MAGIC
+    assert not (tmp_path / "docs").exists()
+    ignored = subprocess.run(["git", "check-ignore", "-q", "outputs/figures/sota.png"], cwd=ROOT)
+    assert ignored.returncode == 0  # git would not pick it up in the repository either
+
+
 def test_horizon_figure_tells_the_demo_sets_and_bonuses_apart(tmp_path):
     runs = {
         "star": ["algo=sac_demo_star"], "star_fast": ["algo=sac_demo_star", "demo=planner_fast"],

@@ -18,7 +18,10 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                     "steps), a summary table and IQM aggregates of the runs under RUN_DIRS, seeds grouped into "
                     "variants by config.")
     ap.add_argument("runs", nargs="+", metavar="RUN_DIRS", help="run folders, or folders holding them (searched recursively)")
-    ap.add_argument("--out", default="docs/results", help="output folder (default: docs/results)")
+    # Not docs/results: a user's own runs drawn as --name sota would overwrite the committed results.
+    ap.add_argument("--out", default="outputs/figures",
+                    help="output folder (default: outputs/figures, which git ignores; the committed results "
+                         "are written with --out docs/results)")
     ap.add_argument("--name", default="results", help="file stem: NAME.png, NAME_summary.md/.csv, NAME_aggregate.csv")
     ap.add_argument("--window", type=int, default=100, help="rolling window in episodes (default: 100, the paper's)")
     ap.add_argument("--threshold", type=float, default=0.9, help="success rate that counts as solved (default: 0.9)")
