@@ -1,12 +1,19 @@
 """Checks a composed config before any work starts: a user mistake ends in one line naming the
-key, the value and what is allowed. Unknown keys and group options are refused by Hydra itself."""
+key, the value and what is allowed.
+
+The config files are the schema of keys. Hydra's struct mode refuses a plain unknown key
+(``algo.batchsize=3``) and an unknown group option; ``+key=value`` and ``++key=value`` bypass
+struct mode, so ``validate`` holds keys added that way to the same schema: they must be keys the
+files define, or one of ``OPTIONAL_KEYS``.
+"""
 from __future__ import annotations
 
+import difflib
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Collection, Iterator
 from typing import Any
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 
 class ConfigError(ValueError):
@@ -92,7 +99,12 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "logger.spawn": BOOL,
     "logger.rollout_every": NON_NEGATIVE_INT,
     "logger.progress": (lambda v: v in ("auto", True, False), "auto, true or false"),
+    "logger.progress_every_s": POSITIVE,
 }
+
+# Keys the run reads (with a default) although no config file sets them: besides the files' own
+# keys, the only ones ``+key=value`` may add.
+OPTIONAL_KEYS = ("task.render_backend",)
 
 
 def _get(cfg: DictConfig, dotted: str) -> tuple[bool, Any]:
@@ -104,8 +116,35 @@ def _get(cfg: DictConfig, dotted: str) -> tuple[bool, Any]:
     return True, node
 
 
-def validate(cfg: DictConfig) -> None:
-    """Raise ConfigError on the first value that breaks a rule; absent optional keys are skipped."""
+def config_keys(cfg: DictConfig | dict, prefix: str = "") -> Iterator[str]:
+    """Every dotted key of ``cfg``, inner nodes included (``algo``, ``algo.nstep``, ``algo.nstep.n``)."""
+    # Unresolved: a key's existence must not depend on whether its interpolation resolves here.
+    tree = OmegaConf.to_container(cfg, resolve=False) if isinstance(cfg, DictConfig) else cfg
+    for name, value in tree.items():
+        key = f"{prefix}{name}"
+        yield key
+        if isinstance(value, dict):
+            yield from config_keys(value, key + ".")
+
+
+def check_added_keys(added: Collection[str], schema: Collection[str]) -> None:
+    """Refuse a key added with ``+``/``++`` that is neither in ``schema`` (the keys of the config
+    composed without the additions) nor optional, naming the nearest valid key."""
+    valid = set(schema) | set(OPTIONAL_KEYS)
+    for key in added:
+        if key not in valid:
+            near = difflib.get_close_matches(key, sorted(valid), n=1)
+            hint = f"; the nearest valid key is {near[0]}" if near else ""
+            raise ConfigError(f"{key} is not a key of the config{hint}")
+
+
+def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[str] = ()) -> None:
+    """Raise ConfigError on the first value that breaks a rule; absent optional keys are skipped.
+
+    ``added``: the keys the command line added with ``+``/``++``, checked against ``schema``
+    (see ``check_added_keys``) before any value.
+    """
+    check_added_keys(added, schema)
     for key, (ok, allowed) in RULES.items():
         present, value = _get(cfg, key)
         if present and not ok(value):

@@ -28,6 +28,7 @@ from sacr2.log.metrics import MetricsCSV, RollingRate
 from sacr2.log.progress import progress_bar
 from sacr2.log.recording import Recording
 from sacr2.replay import DemoFeeder, RewardAssigner, build_replay, episode_transitions
+from sacr2.rollout import rollout
 from sacr2.seeding import derive_seed, seed_everything
 
 CHECKPOINT = "checkpoint.pt"
@@ -249,23 +250,10 @@ class Trainer:
         if self._eval_env is None:
             self._eval_env = make_env(self.cfg.task, render=True, num_envs=1)
         env = self._eval_env
-        obs, _ = env.reset(seed=derive_seed(self.cfg.seed, "rollout", self.count.episodes))
-        base = env.unwrapped
-        frames, tcp, qpos = [base.render()[0].cpu().numpy()], [], []
-        success = False
-        for _ in range(int(self.cfg.task.max_episode_steps)):
-            tcp.append(base.agent.tcp.pose.p[0].cpu().numpy())
-            qpos.append(base.agent.robot.get_qpos()[0].cpu().numpy())
-            obs, _, term, trunc, info = env.step(self.agent.act(obs.float().to(self.device), deterministic=True).cpu())
-            frames.append(base.render()[0].cpu().numpy())
-            if bool(term[0]) or bool(trunc[0]):
-                success = bool(info["success"][0])
-                break
-        tcp.append(base.agent.tcp.pose.p[0].cpu().numpy())
-        qpos.append(base.agent.robot.get_qpos()[0].cpu().numpy())
-        target = base.target.pose.p[0].cpu().numpy()
-        self.rec.rollout(frames, np.stack(tcp), target, float(self.cfg.task.target_radius), np.stack(qpos),
-                         success, self.env_steps, self.count.updates)
+        ep = rollout(env, self.agent, derive_seed(self.cfg.seed, "rollout", self.count.episodes),
+                     int(self.cfg.task.max_episode_steps), self.device, render=True)
+        self.rec.rollout(ep.frames, ep.tcp, ep.target, float(self.cfg.task.target_radius), ep.qpos,
+                         ep.success, self.env_steps, self.count.updates)
 
     # -- checkpoints -----------------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -309,8 +297,9 @@ class Trainer:
     def run(self) -> Counters:
         cfg, count = self.cfg, self.count
         bar = progress_bar(self.pretrain_updates + cfg.budget.updates, f"{cfg.algo.name} s{cfg.seed}",
-                           cfg.logger.progress)
-        bar.update(count.pretrain_updates + count.online_updates)
+                           cfg.logger.progress, status=lambda: (self.env_steps, self._bar_postfix),
+                           every_s=float(cfg.logger.get("progress_every_s", 60)),
+                           initial=count.pretrain_updates + count.online_updates)
         try:
             self._run_phases(bar)
             count.finished = True

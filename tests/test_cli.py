@@ -1,11 +1,18 @@
 """The real CLI, end to end, and its answers to bad input."""
 import csv
+import math
 import os
+import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from hydra._internal.utils import get_args_parser
+
+from sacr2.__main__ import hydra_argv
+from sacr2.config import ConfigError, check_added_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 RERUN = Path(sys.executable).with_name("rerun")
@@ -81,3 +88,114 @@ def test_bad_config_is_one_clear_line(args, needle, tmp_path):
     assert needle in proc.stderr
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "run" / "metrics.csv").exists()  # stopped before any work
+
+
+# -------------------------------------------------------------------------- the README's own commands
+# What each documented command gets appended, and nothing else: a budget a test can afford.
+SMALL = {
+    "sacr2": ["budget=smoke", "budget.updates=20", "logger.rollout_every=0"],
+    "sacr2.evaluate": ["episodes=1"],  # recorded: the README opens its eval.rrd next
+}
+
+
+def users_day_commands() -> list[list[str]]:
+    """The command lines of the README's "A user's day" block, as written (comments dropped)."""
+    section = (ROOT / "README.md").read_text().split("## A user's day", 1)[1]
+    block = re.search(r"```bash\n(.*?)```", section, re.S).group(1)
+    return [argv for argv in (shlex.split(line, comments=True) for line in block.splitlines()) if argv]
+
+
+def resolve(arg: str, cwd: Path) -> str:
+    """A path with placeholders (``multirun/<date>/...``) as the one folder it names under cwd."""
+    if "<" not in arg:
+        return arg
+    found = list(cwd.glob(re.sub(r"<[^>]+>", "*", arg)))
+    assert len(found) == 1, f"{arg}: {found}"
+    return str(found[0].relative_to(cwd))
+
+
+def expected_jobs(args: list[str]) -> int:
+    """Runs a command makes: with -m, the product of its comma-separated sweeps."""
+    if "-m" not in args and "--multirun" not in args:
+        return 1
+    return math.prod(len(a.split("=", 1)[1].split(",")) for a in args if "=" in a and not a.startswith("-"))
+
+
+def test_readme_users_day_runs_as_written(tmp_path):
+    """Every command of "A user's day" in the README's own order, run in an empty folder (runs
+    land where the README says, demos are planned there), with only a small budget appended."""
+    commands = users_day_commands()
+    assert any(argv[:3] == [".venv/bin/python", "-m", "sacr2"] and "-m" in argv[3:] for argv in commands)
+    for argv in commands:
+        argv = [resolve(a, tmp_path) for a in argv]
+        if argv[0] == ".venv/bin/rerun":  # the viewer is a GUI: what it opens must be a valid recording
+            assert len(argv) == 2, argv
+            verify = subprocess.run([RERUN, "rrd", "verify", tmp_path / argv[1]], capture_output=True, text=True)
+            assert verify.returncode == 0, (argv, verify.stderr)
+            continue
+        assert argv[:2] == [".venv/bin/python", "-m"] and argv[2] in SMALL, f"no small budget known for {argv}"
+        before = set(tmp_path.glob("**/metrics.csv"))
+        proc = run_cli(*argv[3:], *SMALL[argv[2]], cwd=tmp_path, module=argv[2], timeout=900)
+        assert proc.returncode == 0, (argv, proc.stderr[-3000:])
+        if argv[2] == "sacr2":
+            made = set(tmp_path.glob("**/metrics.csv")) - before
+            assert len(made) == expected_jobs(argv[3:]), (argv, sorted(made))
+
+
+# ------------------------------------------------------------------ Hydra's flags among the overrides
+@pytest.mark.parametrize("argv", [
+    ["algo=sacr2", "task=reach", "-m", "seed=0,1,2,3"],
+    ["-m", "algo=sacr2", "seed=0,1"],
+    ["algo=sacr2", "seed=0,1", "--multirun"],
+    ["algo=sac", "--multirun", "seed=0,1", "hydra/launcher=local", "-m"],
+    ["--cfg", "job", "algo=sac", "-p", "algo", "seed=1"],
+    ["algo=sac", "--cfg=job", "seed=1", "--resolve"],
+    ["algo=sac", "seed=1", "--info"],
+    ["algo=sac", "-cn", "config", "seed=1", "--config-dir", "/tmp/a=b"],
+])
+def test_hydra_flags_may_stand_anywhere_among_overrides(argv):
+    """What Hydra's parser gets reads as the command line read intermixed: every flag, and every
+    override in the order typed (a later one wins in Hydra); a flag's value that looks like an
+    override (/tmp/a=b) stays the flag's."""
+    parser = get_args_parser()
+    fixed = hydra_argv(argv)
+    assert parser.parse_args(fixed) == parser.parse_intermixed_args(argv)  # overrides: the typed order
+
+
+# ---------------------------------------------------------------------- keys added with + or ++
+@pytest.mark.parametrize("added, nearest", [
+    ("+algo.batchsize=128", "algo.batch_size"),
+    ("++algo.batchsize=128", "algo.batch_size"),
+    ("+train.log_evry=5", "train.log_every"),
+])
+def test_unknown_key_added_with_plus_is_one_line_before_any_work(added, nearest, tmp_path):
+    proc = run_cli(added, "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT, timeout=120)
+    key = added.lstrip("+").split("=")[0]
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [f"error: {key} is not a key of the config; "
+                                                f"the nearest valid key is {nearest}"]
+    assert not (tmp_path / "run" / "metrics.csv").exists()
+
+
+@pytest.mark.parametrize("args", [
+    ["+task.render_backend=cpu"],  # read by the run, set by no config file (sacr2.config.OPTIONAL_KEYS)
+    ["++algo.batch_size=32"],  # ++ on a key the files define: a plain override
+    ["+hydra.job.env_set.SACR2_TEST=1"],  # Hydra's own
+    ["+experiment=no_demos", "-m"],  # a config group, not a key
+])
+def test_keys_added_legitimately_pass(args, tmp_path):
+    """Past the key check, the next check refuses seed=-1: the command got as far as values."""
+    proc = run_cli(*args, "seed=-1", "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}",
+                   f"hydra.sweep.dir={tmp_path / 'sweep'}", cwd=tmp_path, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines()[-1] == "error: seed=-1 is invalid: expected an integer >= 0"
+
+
+def test_added_keys_are_checked_against_the_schema_and_optional_keys():
+    schema = ["algo", "algo.batch_size", "algo.nstep", "algo.nstep.n"]
+    check_added_keys(["algo.batch_size", "task.render_backend"], schema)
+    with pytest.raises(ConfigError, match=r"^algo\.nstep\.m is not a key of the config; "
+                                          r"the nearest valid key is algo\.nstep\.n$"):
+        check_added_keys(["algo.nstep.m"], schema)
+    with pytest.raises(ConfigError, match=r"^zzz is not a key of the config$"):
+        check_added_keys(["zzz"], schema)

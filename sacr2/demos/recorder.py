@@ -127,7 +127,8 @@ class DemoRecorder:
 
 
 def episode_seeds(seed: int, n: int) -> list[int]:
-    """n distinct episode seeds drawn from ``seed`` (away from the small seeds training uses)."""
+    """n distinct episode seeds drawn from ``seed``, in [1e6, 2**31 - 1). Training's reset seeds
+    (``derive_seed``) lie in [0, 2**31) and may meet one only by chance; ``sacr2.evaluate``'s lie above."""
     rng = np.random.default_rng(seed)
     out: list[int] = []
     seen: set[int] = set()

@@ -1,0 +1,126 @@
+"""python -m sacr2.evaluate on a real smoke run: the deterministic policy on seeds disjoint from
+training, the Wilson interval, eval.json, a recording Rerun's own CLI accepts, and refusals."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sacr2.config import ConfigError
+from sacr2.evaluate import EVAL_SEED_BASE, main, parse_args, reset_seed, wilson_interval
+from sacr2.seeding import derive_seed
+
+ROOT = Path(__file__).resolve().parents[1]
+RERUN = Path(sys.executable).with_name("rerun")
+STEPS = 20  # episode limit of the fixture's run: an untrained agent's episodes run to it, rendered
+
+
+def run_module(module: str, *args, timeout: int = 600) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "HYDRA_FULL_ERROR": "0"}
+    return subprocess.run([sys.executable, "-m", module, *map(str, args)], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory) -> Path:
+    # Short episodes and a small camera: every evaluation step is rendered, slow on a CPU renderer.
+    out = tmp_path_factory.mktemp("eval") / "run"
+    proc = run_module("sacr2", "algo=sac", "budget=smoke", "budget.updates=20", "logger.rollout_every=0",
+                      f"task.max_episode_steps={STEPS}", "task.render_size=64", f"hydra.run.dir={out}")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return out
+
+
+@pytest.fixture(scope="module")
+def recorded(run_dir) -> tuple[subprocess.CompletedProcess, dict]:
+    proc = run_module("sacr2.evaluate", run_dir, "episodes=5")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc, json.loads((run_dir / "eval" / "eval.json").read_text())
+
+
+def test_eval_json_holds_the_measure_and_its_episodes(recorded):
+    proc, ev = recorded
+    assert ev["episodes"] == 5 and ev["seed"] == 0 and len(ev["outcomes"]) == 5
+    wins = [o for o in ev["outcomes"] if o["success"]]
+    assert ev["success_rate"] == len(wins) / 5 == ev["successes"] / 5
+    assert (ev["ci_low"], ev["ci_high"]) == pytest.approx(wilson_interval(len(wins), 5))
+    assert ev["mean_success_length"] == (sum(o["length"] for o in wins) / len(wins) if wins else None)
+    assert all(1 <= o["length"] <= STEPS for o in ev["outcomes"])
+    assert [o["reset_seed"] for o in ev["outcomes"]] == [reset_seed(0, i) for i in range(5)]
+    assert ev["checkpoint"]["updates"] == 20 and ev["recording"] == "eval.rrd"
+    assert f"success rate {ev['success_rate']:.3f} [{ev['ci_low']:.3f}, {ev['ci_high']:.3f}]" in proc.stdout
+    assert "mean length of successful episodes" in proc.stdout
+
+
+def test_recording_has_frames_tcp_path_and_target_and_rerun_verifies_it(run_dir, recorded):
+    rrd = run_dir / "eval" / "eval.rrd"
+    verify = subprocess.run([RERUN, "rrd", "verify", rrd], capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stderr
+    printed = subprocess.run([RERUN, "rrd", "print", "-v", rrd], capture_output=True, text=True).stdout
+    for entity in ["/rollout/camera", "/rollout/world/tcp_path", "/rollout/world/target", "/rollout/success"]:
+        assert f"- {entity} -" in printed, entity
+    assert "EncodedImage" in printed
+    timelines = subprocess.run([RERUN, "rrd", "print", "-vv", rrd], capture_output=True, text=True).stdout
+    assert "eval_episode" in timelines  # tells the episodes apart: all are stamped at the same training time
+
+
+def test_the_policy_is_deterministic_record_false_writes_no_recording_seed_picks_other_episodes(run_dir, recorded):
+    _, first = recorded
+    try:
+        assert main([str(run_dir), "episodes=5", "record=false"]) == 0
+        again = json.loads((run_dir / "eval" / "eval.json").read_text())
+        assert again["outcomes"] == first["outcomes"] and again["recording"] is None
+        assert not (run_dir / "eval" / "eval.rrd").exists()
+        assert main([str(run_dir), "episodes=2", "seed=1", "record=false"]) == 0
+        other = json.loads((run_dir / "eval" / "eval.json").read_text())
+        assert other["seed"] == 1
+        assert [o["reset_seed"] for o in other["outcomes"]] == [reset_seed(1, i) for i in range(2)]
+    finally:  # later tests of this module read the recorded evaluation
+        (run_dir / "eval" / "eval.json").write_text(json.dumps(first))
+
+
+def test_a_folder_without_a_checkpoint_is_refused_in_one_line(tmp_path):
+    (tmp_path / "not_a_run").mkdir()
+    proc = run_module("sacr2.evaluate", tmp_path / "not_a_run", "episodes=5", timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        f"error: {tmp_path / 'not_a_run'}: no checkpoint there (expected checkpoint.pt); nothing to evaluate"]
+    assert not (tmp_path / "not_a_run" / "eval").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["RUN", "episode=5"], "episode is not an option of sacr2.evaluate; the nearest is episodes"),
+    (["RUN", "episodes=0"], "episodes=0 is invalid: expected a positive integer"),
+    (["RUN", "record=maybe"], "record='maybe' is invalid: expected true or false"),
+    (["episodes=5"], "expected one RUN_DIR, got 0"),
+])
+def test_bad_options_are_refused(argv, message, capsys):
+    with pytest.raises(ConfigError, match="^" + message.replace("(", r"\(")):
+        parse_args(argv)
+    assert main(argv) == 2
+    assert capsys.readouterr().err.startswith(f"error: {message}")
+
+
+def test_options_override_the_defaults():
+    path, options = parse_args(["seed=3", "RUN", "record=false", "episodes=7"])
+    assert (path, options) == (Path("RUN"), {"episodes": 7, "seed": 3, "record": False, "device": "cpu"})
+
+
+def test_reset_seeds_are_disjoint_from_training_rollouts_and_demos():
+    # Training episodes and rollouts use derive_seed (31 bits), demos seeds below 2**31 - 1.
+    seeds = [reset_seed(s, i) for s in range(3) for i in range(1000)]
+    assert all(EVAL_SEED_BASE <= x < 2**32 for x in seeds) and len(set(seeds)) == len(seeds)
+    assert all(derive_seed(s, stream, i) < EVAL_SEED_BASE for s in range(3) for i in range(100)
+               for stream in ("episode", "rollout"))
+
+
+@pytest.mark.parametrize("k, n, low, high", [
+    (0, 10, 0.0, 0.2775),  # Wilson (1927); e.g. Brown, Cai & DasGupta (2001)
+    (5, 10, 0.2366, 0.7634),
+    (10, 10, 0.7225, 1.0),
+    (93, 100, 0.8625, 0.9657),
+])
+def test_wilson_interval(k, n, low, high):
+    assert wilson_interval(k, n) == pytest.approx((low, high), abs=1e-4)
