@@ -9,6 +9,7 @@ transitions -> replay; demos enter the same way through the DemoFeeder.
 """
 from __future__ import annotations
 
+import logging
 import math
 import time
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2.agent import SACAgent, SACConfig
+from sacr2.agent.compile_choice import choose_compile
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import DemoFileError, obtain_demos
 from sacr2.envs import make_env, obs_act_dims
@@ -31,6 +33,8 @@ from sacr2.replay import DemoFeeder, RewardAssigner, build_replay, episode_trans
 from sacr2.rollout import rollout
 from sacr2.seeding import derive_seed, seed_everything
 
+log = logging.getLogger("sacr2")
+
 CHECKPOINT = "checkpoint.pt"
 
 
@@ -42,14 +46,15 @@ class DivergedError(RuntimeError):
     """A loss became NaN or infinite; the message names the loss and the checkpoint kept."""
 
 
-def agent_config(algo: DictConfig, actor_term: bool) -> SACConfig:
+def agent_config(algo: DictConfig, actor_term: bool, updates: int = 0) -> SACConfig:
+    """The agent's settings from ``algo``; ``updates`` (the run's) decides ``algo.compile=auto``."""
     return SACConfig(
         gamma=algo.gamma, tau=algo.tau, lr_actor=algo.lr_actor, lr_critic=algo.lr_critic,
         lr_alpha=algo.lr_alpha, hidden=list(algo.hidden), init_alpha=algo.init_alpha,
         target_entropy=algo.target_entropy, l2=algo.l2,
         nstep=algo.nstep.enabled, nstep_weight=algo.nstep.weight,
         bc=algo.bc.enabled, bc_weight=algo.bc.weight, q_filter=algo.bc.q_filter,
-        actor_term=actor_term, compile=algo.compile,
+        actor_term=actor_term, compile=choose_compile(algo.compile, updates)[0],
     )
 
 
@@ -101,8 +106,10 @@ class Trainer:
         self.act_high = torch.as_tensor(space.high, dtype=torch.float32)
 
         self.rewards = RewardAssigner.from_config(algo.rewards, self.demos, float(cfg.task.success_reward))
-        self.agent = SACAgent(self.obs_dim, self.act_dim, agent_config(algo, cfg.buffer.per.sacfd), self.device)
         total = self.pretrain_updates + cfg.budget.updates
+        self.agent = SACAgent(self.obs_dim, self.act_dim, agent_config(algo, cfg.buffer.per.sacfd, total), self.device)
+        log.info("update: %s (%s)", "compiled" if self.agent.cfg.compile else "eager",
+                 choose_compile(algo.compile, total)[1])
         self.replay = build_replay(cfg.buffer, self.obs_dim, self.act_dim, self.device, total)
         self.feeder = DemoFeeder(self.demos, cfg.demo.get("initial", 0), cfg.demo.get("ratio", 0.0))
         self.collector = EpisodeCollector(
