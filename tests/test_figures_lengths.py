@@ -74,3 +74,19 @@ def test_summary_reports_the_final_success_length(variant):
     # seed 0: 12 (above); seed 1's last 4: (0,100) (0,100) (1,9) (1,11) -> 10. Mean 11, s.e. 1.
     assert t.final_success_length_mean == pytest.approx(11.0) and t.final_success_length_se == pytest.approx(1.0)
     assert "| 11.0 ± 1.0 |" in summary_markdown(summary_table([variant], window=4), window=4)
+
+
+def test_a_record_older_than_a_config_key_reads_as_its_old_default(tmp_path):
+    """Records of the default planner from before goal_depth / goal_samples existed are one variant
+    with the runs made since, which carry the defaults (null, 1) explicitly."""
+    for seed, planner in ((0, {"v_max": 0.6}), (1, {"v_max": 0.6, "goal_depth": None, "goal_samples": 1})):
+        folder = tmp_path / f"s{seed}"
+        write(folder, seed, SEED0)
+        cfg = {"seed": seed, "algo": {"name": "sacr2"}, "demo": {"planner": planner}}
+        (folder / ".hydra" / "config.yaml").write_text(yaml.safe_dump(cfg))
+    (v,) = group_runs(load_runs([tmp_path]))
+    assert sorted(v.seeds) == [0, 1]
+    write(tmp_path / "fast", 2, SEED0)
+    cfg = {"seed": 2, "algo": {"name": "sacr2"}, "demo": {"planner": {"v_max": 0.6, "goal_depth": 0.03}}}
+    (tmp_path / "fast" / ".hydra" / "config.yaml").write_text(yaml.safe_dump(cfg))
+    assert len(group_runs(load_runs([tmp_path]))) == 2  # a set value is not a default

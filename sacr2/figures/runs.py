@@ -17,18 +17,17 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, with_newer_keys
+
 METRICS = "metrics.csv"
 METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result record's
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
 
-# Config keys (dotted, or a prefix ending in ".") that do not define an experiment: how it was run
-# (device, threads, the update compiled or eager: the same mathematics), what was logged, and the
-# preset's name (a label: algo=sac_demo with L_n and L_BC spelled out is algo=sac_demo_star, and
-# their runs of one seed write the same metrics.csv, byte for byte).
-IGNORED_KEYS = ("seed", "device", "resume", "torch_threads", "flush_denormal", "algo.compile", "algo.name", "logger.",
-                "hydra.", "train.checkpoint_every", "train.log_every", "train.success_window")
+# Config keys (dotted, or a prefix ending in ".") that do not define an experiment: one list for the
+# figures and the run folders (sacr2.log.run_folder, where the comments say why).
+IGNORED_KEYS = VARIANT_IGNORED_KEYS
 
 
 class FiguresError(Exception):
@@ -44,7 +43,7 @@ class Run:
     flat: dict = field(init=False)    # the config flattened to dotted keys
 
     def __post_init__(self) -> None:
-        self.flat = flatten(self.config)
+        self.flat = with_newer_keys(flatten(self.config))  # records older than a key read as its old default
 
     @property
     def seed(self):
