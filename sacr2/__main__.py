@@ -2,8 +2,10 @@
 
 Hydra's flags (``-m``/``--multirun``, ``--cfg``, ...) may stand anywhere among the overrides.
 
-``python -m sacr2 resume=RUN_DIR`` continues a run in its own folder with its own config. A run
-whose folder already holds an unfinished checkpoint (a requeued Slurm job) resumes by itself.
+``python -m sacr2 resume=RUN_DIR`` continues a run in its own folder with its own config;
+``resume=RUN_DIR budget.updates=N`` extends it to N updates. A run whose folder already holds a
+checkpoint of the same config (a requeued Slurm job) resumes by itself. One process and one config
+per run folder (sacr2.log.run_folder).
 """
 from __future__ import annotations
 
@@ -17,8 +19,11 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2.config import ConfigError, config_keys, validate
+from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
+    restore_hydra
 
 log = logging.getLogger("sacr2")
+install_hydra_backup()  # so that a refused job can put the folder's .hydra/ back as it was
 
 
 def _user_errors() -> tuple[type[BaseException], ...]:
@@ -29,17 +34,18 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     from sacr2.train import DivergedError
 
     # OSError: a full disk or a folder that cannot be written; the message names the file.
-    return (ConfigError, DemoFileError, UnknownTaskError, CheckpointError, DivergedError, OSError)
+    return (ConfigError, DemoFileError, UnknownTaskError, CheckpointError, DivergedError, RunFolderError, OSError)
 
 
-def train(cfg: DictConfig, run_dir: Path, resume: bool) -> None:
-    from sacr2.log.checkpoint import load_checkpoint
-    from sacr2.train import CHECKPOINT, Trainer
+def train(cfg: DictConfig, run_dir: Path, checkpoint: dict | None) -> None:
+    """Train in ``run_dir``, from ``checkpoint`` (loaded once: it holds the replay) if given."""
+    from sacr2.train import Trainer
 
-    checkpoint = load_checkpoint(run_dir / CHECKPOINT) if resume else None  # read once: it holds the replay
     if checkpoint is not None and checkpoint["counters"]["finished"]:
-        log.info("%s: the run is already finished", run_dir)
-        return
+        if checkpoint["counters"]["online_updates"] >= cfg.budget.updates:
+            log.info("%s: the run is already finished", run_dir)
+            return
+        checkpoint["counters"]["finished"] = False  # resume= with a larger budget.updates
     trainer = Trainer(cfg, run_dir, checkpoint)
     # Preemption (Slurm signals USR2 or TERM) and Ctrl-C: checkpoint after the current step,
     # then hand the signal to whoever handled it before (submitit requeues the job from there).
@@ -68,17 +74,60 @@ def train(cfg: DictConfig, run_dir: Path, resume: bool) -> None:
     sys.exit(128 + sig)
 
 
-def resume_run(run_dir: str) -> None:
-    from sacr2.log.checkpoint import CheckpointError
+def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
+    from sacr2.log.checkpoint import CheckpointError, load_checkpoint
     from sacr2.train import CHECKPOINT
 
     path = Path(run_dir)
     config = path / ".hydra" / "config.yaml"
     if not (config.is_file() and (path / CHECKPOINT).is_file()):
         raise CheckpointError(f"resume={run_dir}: no run there (expected .hydra/config.yaml and {CHECKPOINT})")
-    cfg = OmegaConf.load(config)
+    saved = OmegaConf.load(config)
+    cfg = resume_config(saved, list(overrides), run_dir)
     validate(cfg)
-    train(cfg, path, resume=True)
+    with hold_run_folder(path):
+        checkpoint = load_checkpoint(path / CHECKPOINT)
+        if cfg.budget.updates != saved.budget.updates:  # the folder's config says what its data is
+            extended = OmegaConf.load(config)
+            extended.budget.updates = cfg.budget.updates
+            OmegaConf.save(extended, config)
+            log.info("%s: extending the run from %d to %d updates", run_dir, saved.budget.updates, cfg.budget.updates)
+        train(cfg, path, checkpoint)
+
+
+def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> DictConfig:
+    """The run's config with the overrides typed after ``resume=``: those of keys that cannot change
+    its outcome (logger.*, train.checkpoint_every, ...), and ``budget.updates`` raised; any other
+    is refused in one line."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    if not overrides:
+        return saved
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except HydraException as err:
+        raise ConfigError(f"resume={run_dir}: {str(err).splitlines()[0]}") from None
+    cfg = saved.copy()
+    for text, o in zip(overrides, parsed):
+        key = o.key_or_group
+        node = OmegaConf.select(cfg, key, default=None)
+        if (o.is_hydra_override() or o.is_delete() or o.is_sweep_override() or "/" in key or "@" in text.split("=")[0]
+                or isinstance(node, DictConfig)):
+            raise ConfigError(f"resume={run_dir}: {text} cannot apply: resume= continues the run with its own "
+                              "config (only budget.updates=N, larger, and keys that do not change the outcome)")
+        OmegaConf.update(cfg, key, o.value(), force_add=o.is_add() or o.is_force_add())
+    old = OmegaConf.to_container(saved, resolve=True)
+    new = OmegaConf.to_container(cfg, resolve=True)
+    changed = config_differences(old, new)
+    budget = changed.pop("budget.updates", None)
+    if changed:
+        raise ConfigError(f"resume={run_dir}: would change the run's outcome ({describe(changed)}); "
+                          "start a new run in another folder instead")
+    if budget is not None and not (isinstance(budget[1], int) and budget[1] > budget[0]):
+        raise ConfigError(f"resume={run_dir}: budget.updates={budget[1]}: a run can only be extended "
+                          f"(it has budget.updates={budget[0]})")
+    return cfg
 
 
 def key_additions(overrides: list[str], groups: set[str]) -> tuple[list[str], list[str]]:
@@ -109,13 +158,27 @@ def check_config(cfg: DictConfig) -> None:
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def hydra_main(cfg: DictConfig) -> None:
+    from sacr2.log.checkpoint import load_checkpoint
     from sacr2.train import CHECKPOINT
 
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         check_config(cfg)
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
-        train(cfg, run_dir, resume=(run_dir / CHECKPOINT).is_file())
+        with hold_run_folder(run_dir):
+            # A folder with a checkpoint resumes (a requeued job), if the run is of this config.
+            checkpoint = load_checkpoint(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).is_file() else None
+            if checkpoint is not None:
+                changed = config_differences(checkpoint["config"], OmegaConf.to_container(cfg, resolve=True))
+                if changed:
+                    hint = (f"; to extend it: python -m sacr2 resume={run_dir} budget.updates=N"
+                            if list(changed) == ["budget.updates"] and changed["budget.updates"][1] > changed["budget.updates"][0]
+                            else "")
+                    raise RunFolderError(f"{run_dir}: holds a run of another config ({describe(changed)}); "
+                                         f"one config per run folder: choose another hydra.run.dir{hint}")
+            train(cfg, run_dir, checkpoint)
     except _user_errors() as err:
+        if isinstance(err, RunFolderError):
+            restore_hydra(run_dir)
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
 
@@ -150,7 +213,7 @@ def main() -> None:
     if resume and resume[0] not in ("", "null"):
         logging.basicConfig(level=logging.INFO, format="[%(asctime)s][%(name)s][%(levelname)s] - %(message)s")
         try:
-            resume_run(resume[0])
+            resume_run(resume[0], [a for a in sys.argv[1:] if not a.startswith(("resume=", "-"))])
         except _user_errors() as err:
             print(f"error: {err}", file=sys.stderr)
             sys.exit(2)

@@ -71,6 +71,7 @@ class Counters:
     episodes: int = 0
     demos_loaded: bool = False
     finished: bool = False
+    owed_updates: int = 0  # updates due by the last env step that the budget cut off (an extension does them first)
 
 
 class Trainer:
@@ -106,7 +107,10 @@ class Trainer:
         self.act_high = torch.as_tensor(space.high, dtype=torch.float32)
 
         self.rewards = RewardAssigner.from_config(algo.rewards, self.demos, float(cfg.task.success_reward))
-        total = self.pretrain_updates + cfg.budget.updates
+        # The budget the run's schedules were set for (PER's beta reaches 1 at its end, and
+        # algo.compile=auto decides by it): a run's own, kept when resume= extends the budget.
+        self.schedule_updates = schedule_updates(checkpoint) if resume else int(cfg.budget.updates)
+        total = self.pretrain_updates + self.schedule_updates
         self.agent = SACAgent(self.obs_dim, self.act_dim, agent_config(algo, cfg.buffer.per.sacfd, total), self.device)
         log.info("update: %s (%s)", "compiled" if self.agent.cfg.compile else "eager",
                  choose_compile(algo.compile, total)[1])
@@ -275,6 +279,7 @@ class Trainer:
             "success_rate": self.success_rate.state_dict(),
             "rng": {"torch": torch.get_rng_state(), "replay": self.generator.get_state()},
             "config": OmegaConf.to_container(self.cfg, resolve=True),
+            "schedule_updates": self.schedule_updates,
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -337,18 +342,28 @@ class Trainer:
             bar.update(1)
             self._maybe_checkpoint()
         n = self.collector.num_envs  # one collector step is n env steps
+        if count.online_updates < self.online_updates:
+            self._online_updates(bar, count.owed_updates)  # an extended budget: what the old one cut off
         while count.online_updates < self.online_updates:
             self._env_step(random=False)
             due = (count.online_steps + n) // k - count.online_steps // k
             count.online_steps += n
-            for _ in range(due):  # paper sec. 5: one update per k env steps, whatever n
-                if count.online_updates >= self.online_updates or not self._update():
-                    break
-                count.online_updates += 1
-                bar.update(1)
-                if count.online_updates % 50 == 0:
-                    bar.set_postfix(success=f"{self._bar_postfix:.2f}", steps=self.env_steps, refresh=False)
+            self._online_updates(bar, due)  # paper sec. 5: one update per k env steps, whatever n
             self._maybe_checkpoint()
+
+    def _online_updates(self, bar, due: int) -> None:
+        count = self.count
+        count.owed_updates = 0
+        for i in range(due):
+            if count.online_updates >= self.online_updates:
+                count.owed_updates = due - i
+                break
+            if not self._update():
+                break
+            count.online_updates += 1
+            bar.update(1)
+            if count.online_updates % 50 == 0:
+                bar.set_postfix(success=f"{self._bar_postfix:.2f}", steps=self.env_steps, refresh=False)
 
     def close(self) -> None:
         self.metrics.close()
@@ -356,6 +371,11 @@ class Trainer:
         self.env.close()
         if self._eval_env is not None:
             self._eval_env.close()
+
+
+def schedule_updates(checkpoint: dict) -> int:
+    """The budget (``budget.updates``) a checkpointed run's schedules were set for."""
+    return int(checkpoint.get("schedule_updates", checkpoint["config"]["budget"]["updates"]))
 
 
 def _config_doc(cfg: DictConfig):

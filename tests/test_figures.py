@@ -379,7 +379,7 @@ def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
         figures_main(args + ["--figure", "fig2"])
     assert e.value.code == 2
     err = capsys.readouterr().err
-    assert "--figure 'fig2' is not a paper figure; one of: ablation, sota, nodemo, ablation_star, horizon" in err
+    assert "--figure 'fig2' is not a figure; one of: ablation, sota, nodemo, ablation_star, horizon" in err
 
 
 def bad(tmp_path, name, text):

@@ -34,8 +34,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
     ap.add_argument("--figure", action="append", default=None, metavar="NAME",
-                    help="only this paper figure (repeatable; implies --paper): one of ablation, sota, nodemo, "
-                         "ablation_star. Each writes NAME.png and NAME_summary/_aggregate")
+                    help="only this figure (repeatable; implies --paper): one of ablation, sota, nodemo, "
+                         "ablation_star, or horizon (the SACR2 horizon study, docs/horizon.md). Each writes "
+                         "NAME.png and NAME_summary/_aggregate")
     ap.add_argument("--archive", default=None, metavar="DIR",
                     help="also write each run's result record (episode outcomes and config, a few tens of kB, "
                          "to commit) to DIR/<run folder name>/; records are run folders for this command")
@@ -51,7 +52,7 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
 
         unknown = [f for f in args.figure if f not in FIGURES]
         if unknown:
-            ap.error(f"--figure {unknown[0]!r} is not a paper figure; one of: {', '.join(FIGURES)}")
+            ap.error(f"--figure {unknown[0]!r} is not a figure; one of: {', '.join(FIGURES)}")
         args.paper = True
     return args
 
@@ -68,7 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.paper:
             from . import paper
 
-            for name in args.figure or paper.FIGURES:
+            for name in args.figure or paper.PAPER_FIGURES:
                 res = paper.make_figure(variants, name, out, window=args.window, threshold=args.threshold,
                                         points=args.points, reps=args.reps, note=note)
                 if res is not None:

@@ -125,6 +125,9 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                 tuple(_horizon_panels())),
 ]}
 
+# What --paper draws: the paper's own figures (--figure NAME draws any of FIGURES).
+PAPER_FIGURES = ("ablation", "sota", "nodemo", "ablation_star")
+
 
 @dataclass
 class FigureResult:
