@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, with_newer_keys
+from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, flatten, is_ignored, with_newer_keys
 
 METRICS = "metrics.csv"
 METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result record's
@@ -97,21 +97,6 @@ class Variant:
 
 
 # --- reading -------------------------------------------------------------------------------
-
-def flatten(d: dict, prefix: str = "") -> dict:
-    out: dict = {}
-    for k, v in d.items():
-        key = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.update(flatten(v, key + "."))
-        else:
-            out[key] = tuple(v) if isinstance(v, list) else v
-    return out
-
-
-def is_ignored(key: str) -> bool:
-    return any(key == k or (k.endswith(".") and key.startswith(k)) for k in IGNORED_KEYS)
-
 
 def metrics_file(path: Path) -> Path | None:
     return next((path / m for m in METRICS_FILES if (path / m).is_file()), None)
@@ -207,7 +192,7 @@ def load_runs(paths: Iterable[str | Path], *, warn=print) -> list[Run]:
 def config_key(run: Run, group_by: Sequence[str] | None = None) -> tuple:
     if group_by:
         return tuple((k, _hashable(run.flat.get(k))) for k in group_by)
-    return tuple(sorted((k, _hashable(v)) for k, v in run.flat.items() if not is_ignored(k)))
+    return tuple(sorted((k, _hashable(v)) for k, v in run.flat.items() if not is_ignored(k, IGNORED_KEYS)))
 
 
 def run_identity(run: Run) -> tuple:
@@ -229,7 +214,11 @@ def group_runs(runs: Sequence[Run], group_by: Sequence[str] | None = None) -> li
 
 
 def _hashable(v):
-    return tuple(v) if isinstance(v, list) else v
+    if isinstance(v, list):
+        return tuple(map(_hashable, v))
+    if isinstance(v, dict):     # an empty mapping: flatten keeps it as a leaf
+        return tuple(sorted((k, _hashable(x)) for k, x in v.items()))
+    return v
 
 
 def _sort_key(v):
@@ -281,7 +270,7 @@ def override_tokens(run: Run) -> list[str]:
             continue
         key, value = o.split("=", 1)
         key = key.lstrip("+~")
-        if key == "algo" or is_ignored(key) or key.startswith("hydra"):
+        if key == "algo" or is_ignored(key, IGNORED_KEYS) or key.startswith("hydra"):
             continue
         tokens.append(short_override(key, value))
     return tokens

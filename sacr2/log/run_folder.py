@@ -59,15 +59,18 @@ class RunFolderError(RuntimeError):
     """A run folder that this process may not use; the message names the folder (one line)."""
 
 
-def _ignored(key: str, ignored: tuple[str, ...]) -> bool:
+def is_ignored(key: str, ignored: tuple[str, ...]) -> bool:
+    """Whether a dotted key is one of ``ignored``, or under one of its prefixes ending in ``.``."""
     return any(key == k or (k.endswith(".") and key.startswith(k)) for k in ignored)
 
 
-def _flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+def flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested config as {dotted key: leaf}; an empty mapping is a leaf, so that ``x: {}`` differs
+    from a config without ``x``."""
     out: dict[str, Any] = {}
     for k, v in d.items():
         if isinstance(v, Mapping) and v:
-            out.update(_flatten(v, f"{prefix}{k}."))
+            out.update(flatten(v, f"{prefix}{k}."))
         else:
             out[f"{prefix}{k}"] = v
     return out
@@ -80,9 +83,9 @@ def config_differences(old: Mapping[str, Any], new: Mapping[str, Any],
                        ignored: tuple[str, ...] = RUN_IGNORED_KEYS) -> dict[str, tuple[Any, Any]]:
     """{dotted key: (old value, new value)} of two resolved configs (plain nested dicts), less the
     ``ignored`` keys."""
-    a, b = with_newer_keys(_flatten(old)), with_newer_keys(_flatten(new))
+    a, b = with_newer_keys(flatten(old)), with_newer_keys(flatten(new))
     return {k: (a.get(k, _ABSENT), b.get(k, _ABSENT)) for k in sorted(a.keys() | b.keys())
-            if not _ignored(k, ignored) and a.get(k, _ABSENT) != b.get(k, _ABSENT)}
+            if not is_ignored(k, ignored) and a.get(k, _ABSENT) != b.get(k, _ABSENT)}
 
 
 def describe(differences: Mapping[str, tuple[Any, Any]]) -> str:
