@@ -39,6 +39,7 @@ def _user_errors() -> tuple[type[BaseException], ...]:
 
 def train(cfg: DictConfig, run_dir: Path, checkpoint: dict | None) -> None:
     """Train in ``run_dir``, from ``checkpoint`` (loaded once: it holds the replay) if given."""
+    from sacr2.log.provenance import record_provenance
     from sacr2.train import Trainer
 
     if checkpoint is not None and checkpoint["counters"]["finished"]:
@@ -46,6 +47,7 @@ def train(cfg: DictConfig, run_dir: Path, checkpoint: dict | None) -> None:
             log.info("%s: the run is already finished", run_dir)
             return
         checkpoint["counters"]["finished"] = False  # resume= with a larger budget.updates
+    record_provenance(run_dir, checkpoint["counters"]["online_updates"] if checkpoint is not None else 0)
     trainer = Trainer(cfg, run_dir, checkpoint)
     # Preemption (Slurm signals USR2 or TERM) and Ctrl-C: checkpoint after the current step,
     # then hand the signal to whoever handled it before (submitit requeues the job from there).

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 import torch
 
+from sacr2.log.provenance import read_provenance, source_version
 from test_cli import ROOT, run_cli
 
 ARGS = ["algo=sacr2_star", "budget=smoke", "budget.updates=700", "logger.rollout_every=0",
@@ -59,6 +60,10 @@ def test_killed_and_resumed_run_matches(reference, tmp_path, sig):
     verify = subprocess.run([Path(sys.executable).with_name("rerun"), "rrd", "verify", run / "run.rrd"],
                             capture_output=True)
     assert verify.returncode == 0
+    # one provenance entry per process that trained in the folder, each saying where it started
+    entries = read_provenance(run)
+    assert [e["start_update"] for e in entries] == [0, state["counters"]["online_updates"]]
+    assert entries[1]["commit"] == source_version()["commit"]
 
 
 def test_resume_of_a_folder_without_run_is_one_line(tmp_path):

@@ -2,9 +2,9 @@
 
 A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of MB); its figures
 need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
-``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length) and ``.hydra/``
-(config and overrides): itself a run folder for :func:`sacr2.figures.runs.load_runs`, a few tens
-of kB, so that seeds run on different machines or days can be drawn together (``python -m sacr2.figures
+``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length), ``.hydra/``
+(config and overrides) and ``provenance.yaml`` (the commit that produced it): itself a run folder
+for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different machines or days can be drawn together (``python -m sacr2.figures
 docs/results/runs/sota multirun/sota``; a run present in both is counted once).
 """
 from __future__ import annotations
@@ -13,6 +13,8 @@ import lzma
 import shutil
 from pathlib import Path
 from typing import Sequence
+
+from sacr2.log.provenance import PROVENANCE
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
 
@@ -42,7 +44,7 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
     for run in runs:
         folder = dest / run.path.name
         (folder / CONFIG.parent).mkdir(parents=True, exist_ok=True)
-        for part in (CONFIG, OVERRIDES):
+        for part in (CONFIG, OVERRIDES, Path(PROVENANCE)):
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
         kept = [c for c in KEPT_COLUMNS if c in run.metrics]

@@ -1,0 +1,70 @@
+"""Which code produced a run: ``provenance.yaml`` in its folder, one entry per process that trained.
+
+Each entry holds the git commit of the source tree, the source files that differed from it (the
+paths under :data:`SOURCE` with uncommitted changes: a run from such a tree is not reproducible from
+the commit alone), the updates the process started from (0, or where a resume picked up), and the
+versions of the packages that decide the numbers. Result records copy the file
+(:mod:`sacr2.figures.archive`), so that records made in different sessions can be traced to their code.
+"""
+from __future__ import annotations
+
+import platform
+import subprocess
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+PROVENANCE = "provenance.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+SOURCE = ("sacr2", "conf", "tasks")      # what decides a run's numbers; docs/ and tests/ do not
+PACKAGES = ("torch", "mani_skill", "sapien", "numpy", "hydra-core")
+
+
+def _git(*args: str) -> str | None:
+    try:
+        out = subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return out.stdout if out.returncode == 0 else None
+
+
+def _version(package: str) -> str | None:
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def source_version() -> dict[str, Any]:
+    """``{commit, modified}``: HEAD's hash (None outside a git checkout, as for an installed wheel)
+    and the source paths whose working copy differs from it."""
+    commit = (_git("rev-parse", "HEAD") or "").strip() or None
+    status = _git("status", "--porcelain", "--", *SOURCE) if commit else None
+    modified = sorted(line[3:] for line in (status or "").splitlines() if line.strip())  # "XY path"
+    return {"commit": commit, "modified": modified}
+
+
+def entry(start_update: int) -> dict[str, Any]:
+    """This process's provenance entry."""
+    return {**source_version(), "start_update": int(start_update), "python": platform.python_version(),
+            "packages": {p: _version(p) for p in PACKAGES}}
+
+
+def read_provenance(run_dir: str | Path) -> list[dict[str, Any]]:
+    path = Path(run_dir) / PROVENANCE
+    if not path.is_file():
+        return []
+    loaded = yaml.safe_load(path.read_text())
+    return loaded if isinstance(loaded, list) else []
+
+
+def record_provenance(run_dir: str | Path, start_update: int) -> Path:
+    """Append this process's entry to ``run_dir/provenance.yaml`` (written whole, then renamed)."""
+    path = Path(run_dir) / PROVENANCE
+    entries = read_provenance(run_dir) + [entry(start_update)]
+    tmp = path.with_name(PROVENANCE + ".tmp")
+    tmp.write_text(yaml.safe_dump(entries, sort_keys=False))
+    tmp.replace(path)
+    return path
