@@ -258,8 +258,9 @@ class DemoFeeder:
         if self.used == len(self.demos):
             if not self.exhausted:
                 self.exhausted = True
-                log.warning("demo pool exhausted: all %d demonstrations are in the replay, no more can be added",
-                            len(self.demos))
+                if self.demos:      # demo=none: there never was a pool to run out of
+                    log.warning("demo pool exhausted: all %d demonstrations are in the replay, no more can be added",
+                                len(self.demos))
             return None
         self.used += 1
         return self.demos[self.used - 1]

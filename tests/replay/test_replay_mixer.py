@@ -61,6 +61,13 @@ def test_demo_ratio_held_over_a_run_then_exhausted(make_episode, kind, caplog):
     assert len(shares) > 100
 
 
+def test_no_demos_is_not_an_exhausted_pool(caplog):
+    feeder = DemoFeeder([], initial=200, ratio=0.1)     # demo=none: the paper's SAC baseline
+    with caplog.at_level(logging.WARNING, logger="sacr2.replay.mixer"):
+        assert feeder.initial() == [] and feeder.due(1000, 0) == []
+    assert not [r for r in caplog.records if "exhausted" in r.message]
+
+
 def test_one_and_two_buffers_receive_the_same_demos(make_episode):
     counts = {}
     for kind in ("one", "two"):
