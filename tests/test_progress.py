@@ -52,6 +52,19 @@ def test_a_line_every_five_percent_of_the_budget(caplog):
     assert got[-1].group(7) == "0:00:00"
 
 
+def test_eta_leaves_out_the_first_update_which_compiles(caplog):
+    caplog.set_level(logging.INFO, logger="sacr2.progress")
+    bar, clock, _ = make(total=1000, every_s=600.0)
+    clock.t += 120.0     # update 1 compiles for two minutes
+    bar.update(1)
+    for _ in range(49):  # then 10 updates/s
+        clock.t += 0.1
+        bar.update(1)
+    (line,) = lines(caplog)
+    # 950 updates left at 10/s; the mean since the start (50 in 124.9 s) would say 0:39:33
+    assert LINE.search(line).group(7) == "0:01:35"
+
+
 def test_a_line_every_interval_when_that_comes_first(caplog):
     caplog.set_level(logging.INFO, logger="sacr2.progress")
     bar, clock, status = make(total=100_000, every_s=60.0)

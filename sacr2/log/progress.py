@@ -29,10 +29,13 @@ class ProgressLog:
         self.n = initial
         self.step = max(1, round(total * fraction))  # updates between two lines at most
         self._next = (initial // self.step + 1) * self.step
-        self._start = self._last = (clock(), initial, status()[0])  # (time, updates, env steps)
+        self._last = (clock(), initial, status()[0])  # (time, updates, env steps)
+        self._rate_from: tuple[float, int] | None = None  # (time, updates) at the end of the first update
 
     def update(self, n: int = 1) -> None:
         self.n += n
+        if self._rate_from is None:     # the first update compiles (algo.compile): not a rate to extrapolate
+            self._rate_from = (self.clock(), self.n)
         # Called once per update: the clock is read only when the budget mark is not yet reached.
         if self.n >= self._next or self.clock() - self._last[0] >= self.every_s:
             self._emit()
@@ -51,12 +54,12 @@ class ProgressLog:
         self._next = (self.n // self.step + 1) * self.step
 
     def line(self, now: float, env_steps: int, success: float) -> str:
-        t0, n0, _ = self._start
+        t0, n0 = self._rate_from or (now, self.n)
         t1, n1, s1 = self._last
         dt = max(now - t1, 1e-9)
         # Rates over the last interval (what the run does now); the ETA from the mean rate since
-        # the start, which a slow or fast interval moves less.
-        mean_rate = (self.n - n0) / max(now - t0, 1e-9)
+        # the first update, which a slow or fast interval moves less.
+        mean_rate = (self.n - n0) / max(now - t0, 1e-9) if self.n > n0 else 0.0
         eta = (self.total - self.n) / mean_rate if mean_rate > 0 else float("inf")
         return (f"{self.desc}: updates {self.n}/{self.total} ({100 * self.n / max(self.total, 1):.0f}%), "
                 f"env steps {env_steps}, success {success:.2f}, "
