@@ -90,6 +90,7 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "budget.warmup_scale": NON_NEGATIVE,
     "task.max_episode_steps": POSITIVE_INT,
     "task.success_reward": (_number, "a number"),
+    "task.reward_mode": one_of("sparse", "dense", "normalized_dense"),
     "task.target_radius": POSITIVE,
     "task.num_envs": POSITIVE_INT,
     "task.render_size": POSITIVE_INT,
@@ -104,7 +105,10 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
 
 # Keys the run reads (with a default) although no config file sets them: besides the files' own
 # keys, the only ones ``+key=value`` may add.
-OPTIONAL_KEYS = ("task.render_backend",)
+OPTIONAL_KEYS = ("task.render_backend", "task.reward_mode")
+
+# Tasks the motion planner of demo=planner / planner_fast knows (sacr2.demos.planner plans reaches).
+PLANNED_TASKS = ("ReachTarget-v1",)
 
 
 def _get(cfg: DictConfig, dotted: str) -> tuple[bool, Any]:
@@ -138,6 +142,13 @@ def check_added_keys(added: Collection[str], schema: Collection[str]) -> None:
             raise ConfigError(f"{key} is not a key of the config{hint}")
 
 
+def _check_box(low: Any, high: Any) -> None:
+    low, high = list(low or []), list(high or [])
+    if len(low) != 3 or len(high) != 3 or not all(_number(a) and _number(b) and a <= b for a, b in zip(low, high)):
+        raise ConfigError(f"task.target_low={low} / task.target_high={high} are invalid: "
+                          "expected two 3-vectors with low <= high")
+
+
 def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[str] = ()) -> None:
     """Raise ConfigError on the first value that breaks a rule; absent optional keys are skipped.
 
@@ -153,10 +164,12 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         frac = cfg.buffer.demo_fraction
         if not UNIT[0](frac):
             raise ConfigError(f"buffer.demo_fraction={frac!r} is invalid: expected {UNIT[1]} with buffer.kind=two")
-    low, high = list(cfg.task.target_low), list(cfg.task.target_high)
-    if len(low) != 3 or len(high) != 3 or not all(_number(a) and _number(b) and a <= b for a, b in zip(low, high)):
-        raise ConfigError(f"task.target_low={low} / task.target_high={high} are invalid: "
-                          "expected two 3-vectors with low <= high")
+    if cfg.demo.get("source") == "planner" and cfg.task.id not in PLANNED_TASKS:
+        raise ConfigError(f"demo.source=planner: the motion planner plans demos for "
+                          f"{', '.join(PLANNED_TASKS)}, not task.id={cfg.task.id}; use demo=none, "
+                          "or demo=file demo.path=FILE.h5 with a ManiSkill trajectory file of the task")
+    if "target_low" in cfg.task or "target_high" in cfg.task:      # the reach's ball box
+        _check_box(cfg.task.get("target_low"), cfg.task.get("target_high"))
     dev = str(cfg.device)
     if not (dev == "cpu" or dev == "cuda" or dev.startswith("cuda:")):
         raise ConfigError(f"device={dev!r} is invalid: expected cpu, cuda or cuda:N")

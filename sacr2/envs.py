@@ -25,6 +25,7 @@ Which object that is:
 from __future__ import annotations
 
 import functools
+import inspect
 import logging
 import os
 from collections.abc import Mapping, Sequence
@@ -34,7 +35,10 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-# Task-config keys forwarded to the task's constructor (all optional; the task keeps its defaults).
+# Task-config keys forwarded to the task's constructor when it takes them (all optional; the task
+# keeps its defaults). A ManiSkill task that does not take them (PickCube-v1) gets the two general
+# ones another way: success_reward by scaling its sparse reward (scale_success_reward), render_size
+# as ManiSkill's human-camera override. The others describe one task: set for another, an error.
 TASK_KWARGS = ("target_radius", "target_low", "target_high", "success_reward", "render_size")
 
 CPU_SIM_BACKENDS = ("physx_cpu", "cpu")
@@ -56,9 +60,46 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _takes(env_id: str, name: str) -> bool:
+    """Whether the registered task's constructor has a parameter ``name``."""
+    from mani_skill.utils.registration import REGISTERED_ENVS
+
+    return name in inspect.signature(REGISTERED_ENVS[env_id].cls.__init__).parameters
+
+
 def task_env_kwargs(task: Mapping) -> dict[str, Any]:
-    """The task-specific constructor kwargs present in a task config."""
-    return {k: _plain(task[k]) for k in TASK_KWARGS if k in task and task[k] is not None}
+    """The constructor kwargs of a task config's task-specific keys (see :data:`TASK_KWARGS`);
+    ``success_reward`` for a task whose constructor lacks it is applied by :func:`_gym_make`."""
+    env_id = str(task["id"])
+    out: dict[str, Any] = {}
+    for key in TASK_KWARGS:
+        if key not in task or task[key] is None:
+            continue
+        value = _plain(task[key])
+        if _takes(env_id, key) or key == "success_reward":
+            out[key] = value
+        elif key == "render_size":
+            out["human_render_camera_configs"] = {"width": int(value), "height": int(value)}
+        else:
+            from sacr2.config import ConfigError
+
+            raise ConfigError(f"task.{key}: {env_id} has no such parameter")
+    return out
+
+
+def scale_success_reward(base, success_reward: float) -> None:
+    """Make a ManiSkill task's sparse reward ``success * success_reward`` (the paper's +100, sec. 5).
+
+    ManiSkill's own sparse reward is +1 on success, -1 on failure, 0 otherwise
+    (``BaseEnv.compute_sparse_reward``); the paper's has no penalty. Set on the instance, so that
+    every consumer of the env's reward (the training loop, RecordEpisode, the demo loader) sees it,
+    and ``success_reward`` is an attribute as on a task that takes it."""
+
+    def compute_sparse_reward(obs: Any, action: Any, info: dict) -> torch.Tensor:
+        return info["success"].to(torch.float32) * base.success_reward
+
+    base.success_reward = float(success_reward)
+    base.compute_sparse_reward = compute_sparse_reward
 
 
 # -- ManiSkill's log ------------------------------------------------------------------------------
@@ -110,7 +151,12 @@ def _gym_make(kwargs: dict[str, Any]) -> gym.Env:
 
     quiet_maniskill()
     kwargs = dict(kwargs)
-    return gym.make(kwargs.pop("id"), **kwargs)
+    env_id = kwargs.pop("id")
+    success_reward = None if _takes(env_id, "success_reward") else kwargs.pop("success_reward", None)
+    env = gym.make(env_id, **kwargs)
+    if success_reward is not None:
+        scale_success_reward(env.unwrapped, success_reward)
+    return env
 
 
 def make_env(task: Mapping, *, render: bool = False, num_envs: int | None = None,
@@ -146,6 +192,8 @@ def make_env(task: Mapping, *, render: bool = False, num_envs: int | None = None
         max_episode_steps=int(task["max_episode_steps"]),
         **task_env_kwargs(task),
     )
+    if task.get("reward_mode"):    # else the task's own default (ReachTarget's is sparse)
+        kwargs["reward_mode"] = str(task["reward_mode"])
     if n > 1 and sim_backend in CPU_SIM_BACKENDS:
         if render:
             raise ValueError("render=True needs num_envs=1 on the CPU simulation (rollouts use their own env)")

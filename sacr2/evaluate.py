@@ -150,7 +150,7 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
             r = rollout(env, agent, reset_seed(options["seed"], i), int(cfg.task.max_episode_steps),
                         options["device"], render=rec is not None)
             if rec is not None:
-                _record(rec, i, r, float(cfg.task.target_radius), counters)
+                _record(rec, i, r, counters)
             r.frames.clear()  # recorded: 100 episodes of frames would be ~1 GB in memory
             rollouts.append(r)
     finally:
@@ -163,12 +163,11 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
     return summary
 
 
-def _record(rec, episode: int, r: Rollout, radius: float, counters: dict[str, Any]) -> None:
+def _record(rec, episode: int, r: Rollout, counters: dict[str, Any]) -> None:
     # Recording.rollout stamps an episode with the training time of the agent (the same for all
     # of them here); the eval_episode timeline tells the episodes apart. It clears the time after.
     rec.stream.set_time("eval_episode", sequence=episode)
-    rec.rollout(r.frames, r.tcp, r.target, radius, r.qpos, r.success, int(counters["env_steps"]),
-                int(counters["updates"]))
+    rec.rollout(r.frames, r.tcp, r.points, r.qpos, r.success, int(counters["env_steps"]), int(counters["updates"]))
 
 
 def _checkpoint_info(counters: dict[str, Any]) -> dict[str, Any]:

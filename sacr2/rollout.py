@@ -17,18 +17,25 @@ class Rollout:
     frames: list[np.ndarray]  # camera images, one before the first step and one after each
     tcp: np.ndarray  # [length + 1, 3] TCP positions
     qpos: np.ndarray  # [length + 1, dof] joint positions
-    target: np.ndarray  # [3] ball centre
+    points: dict[str, tuple[np.ndarray, float]]  # the task's objects (tasks.scene_points): ([length + 1, 3], radius)
 
 
 def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) -> Rollout:
     """One deterministic episode from a seeded reset; frames only when ``render``."""
+    from tasks import scene_points
+
     base = env.unwrapped
     obs, _ = env.reset(seed=seed)
     frames = [base.render()[0].cpu().numpy()] if render else []
-    tcp, qpos, success, length = [], [], False, 0
-    for length in range(1, max_steps + 1):
+    tcp, qpos, points, success, length = [], [], [], False, 0
+
+    def look() -> None:
         tcp.append(base.agent.tcp.pose.p[0].cpu().numpy())
         qpos.append(base.agent.robot.get_qpos()[0].cpu().numpy())
+        points.append({k: (p[0].cpu().numpy(), r) for k, (p, r) in scene_points(base).items()})
+
+    for length in range(1, max_steps + 1):
+        look()
         action = agent.act(obs.float().to(device), deterministic=True).cpu()
         obs, _, term, trunc, info = env.step(action)
         if render:
@@ -36,6 +43,6 @@ def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) ->
         if bool(term[0]) or bool(trunc[0]):
             success = bool(info["success"][0])
             break
-    tcp.append(base.agent.tcp.pose.p[0].cpu().numpy())
-    qpos.append(base.agent.robot.get_qpos()[0].cpu().numpy())
-    return Rollout(seed, success, length, frames, np.stack(tcp), np.stack(qpos), base.target.pose.p[0].cpu().numpy())
+    look()
+    paths = {k: (np.stack([p[k][0] for p in points]), r) for k, (_, r) in points[0].items()}
+    return Rollout(seed, success, length, frames, np.stack(tcp), np.stack(qpos), paths)

@@ -263,8 +263,7 @@ class Trainer:
         env = self._eval_env
         ep = rollout(env, self.agent, derive_seed(self.cfg.seed, "rollout", self.count.episodes),
                      int(self.cfg.task.max_episode_steps), self.device, render=True)
-        self.rec.rollout(ep.frames, ep.tcp, ep.target, float(self.cfg.task.target_radius), ep.qpos,
-                         ep.success, self.env_steps, self.count.updates)
+        self.rec.rollout(ep.frames, ep.tcp, ep.points, ep.qpos, ep.success, self.env_steps, self.count.updates)
 
     # -- checkpoints -----------------------------------------------------------------------------
     def state_dict(self) -> dict:

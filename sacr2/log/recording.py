@@ -60,19 +60,25 @@ class Recording:
         for name, value in values.items():
             self.stream.log(name, rr.Scalars(float(value)))
 
-    def rollout(self, frames: list[np.ndarray], tcp: np.ndarray, target: np.ndarray, radius: float,
+    def rollout(self, frames: list[np.ndarray], tcp: np.ndarray, points: dict[str, tuple[np.ndarray, float]],
                 qpos: np.ndarray, success: bool, env_step: int, update: int) -> None:
-        """One evaluation episode: per-frame images and joints on the ``rollout_step`` timeline,
-        plus the TCP path and target, all stamped with the training time they were taken at."""
+        """One evaluation episode: per-frame images, joints, TCP and the task's objects on the
+        ``rollout_step`` timeline, plus the paths of those that move, all stamped with the
+        training time they were taken at. ``points``: {name: ([T + 1, 3] positions, radius)}
+        (``tasks.scene_points``: the reach's target, the pick's cube and goal)."""
         self._at(env_step, update)
-        self.stream.log("rollout/world/target", rr.Points3D(target[None], radii=radius, colors=[[230, 60, 60]]))
         self.stream.log("rollout/world/tcp_path", rr.LineStrips3D([tcp], colors=[[40, 140, 240]]))
+        for name, (path, radius) in points.items():
+            if np.ptp(path, axis=0).max() > 1e-3:      # a fixed object (the reach's ball) has no path
+                self.stream.log(f"rollout/world/{name}_path", rr.LineStrips3D([path], colors=[[230, 160, 60]]))
         self.stream.log("rollout/success", rr.Scalars(float(success)))
         for t in range(len(qpos)):
             self.stream.set_time("rollout_step", sequence=t)
             if t < len(frames):
                 self.stream.log("rollout/camera", rr.Image(frames[t]).compress(jpeg_quality=85))
             self.stream.log("rollout/world/tcp", rr.Points3D(tcp[t][None], radii=0.01))
+            for name, (path, radius) in points.items():
+                self.stream.log(f"rollout/world/{name}", rr.Points3D(path[t][None], radii=radius, colors=[[230, 60, 60]]))
             self.stream.log("rollout/joints", rr.Scalars(qpos[t]))
         self.stream.reset_time()
 
