@@ -35,6 +35,10 @@ mechanisms:
   two_buffers: [buffer=two]                                   # a demo and an agent buffer
   paper: [algo=sacr2]                                         # the default run: PER + L2
   sacr2_star: [algo=sacr2_star]                               # PER + L2 + L_n + L_BC
+# Other tasks whose environment is timed as the reach's is (raw and in the loop), with a paper-budget
+# run extrapolated from it: overrides of the training config for each.
+env_tasks:
+  pick: [task=pick, demo=none]
 # The run extrapolated (its update rate is the `paper` row's): the default config, budget=paper.
 paper_run: [algo=sacr2, budget=paper]
 paper_mechanism: paper

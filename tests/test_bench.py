@@ -62,6 +62,12 @@ def test_bench_json_has_the_figures(bench_json):
     assert r["loop_overhead_acting"] == pytest.approx(env["acting"] / env["iteration"] - 1)
     for name in ("parts", "acting", "iteration"):  # algo=sac: 2 env steps per update
         assert r["loop_updates_per_s"][name] == pytest.approx(env[name] / 2)
+    # the pick task's env, timed the same way, and a paper-budget run extrapolated from its loop rate
+    pick = r["env_by_task"]["pick"]["env_steps_per_s"]
+    assert _positive(pick["raw"]) and _positive(pick["loop"])
+    extrapolated = r["paper_run"]["tasks"]["pick"]
+    assert extrapolated["env_s"] == pytest.approx(extrapolated["env_steps"] / pick["loop"])
+    assert extrapolated["total_s"] == pytest.approx(extrapolated["env_s"] + extrapolated["update_s"])
     m = r["machine"]
     assert m["cpu"] and m["cores"] >= 1 and m["torch"] == torch.__version__
     assert r["by_threads"]["1"]["updates_per_s"] == rates

@@ -105,6 +105,12 @@ def run(bench, compose) -> dict:
 
     torch.set_num_threads(1)
     result.update(env_rates(compose, int(size["env_steps"]), int(size["repeats"]), notes, float(size["max_round_s"])))
+    result["env_by_task"] = {}
+    for name, overrides in (bench.get("env_tasks") or {}).items():   # the other tasks' envs, the same way
+        task_notes: list[str] = []
+        result["env_by_task"][name] = env_rates(compose, int(size["env_steps"]), int(size["repeats"]), task_notes,
+                                                float(size["max_round_s"]), [str(o) for o in overrides])
+        notes += [f"{name}: {n}" for n in task_notes]
     result.update(demo_rate(compose, int(size["demos"]), notes))
     torch.set_num_threads(default_threads)
 
@@ -115,6 +121,8 @@ def run(bench, compose) -> dict:
         notes.append(f"paper run: the '{mech}' row is n/a, extrapolated with plain sacr2's update rate")
         mech = "sacr2"
     env = result["env_steps_per_s"]
+    compiled_rate = first["updates_per_s"].get(f"{mech}_compiled")
+    task_rate, task_path = (compiled_rate, "compile=true") if compiled_rate else (rate, "eager")
     demos = int(paper_cfg.demo.get("count", 0) or 0) if "demo" in paper_cfg else 0
     result["paper_run"] = {
         "mechanism": mech, "threads": threads[0], "config": list(bench.paper_run),
@@ -122,6 +130,10 @@ def run(bench, compose) -> dict:
         "sacr2_compiled": paper_run(total_updates, env_steps, first["updates_per_s"].get(f"{mech}_compiled"),
                                     env.get("loop"), demos, result.get("demos_per_s")),
         "sb3": paper_run(total_updates, env_steps, first["updates_per_s"].get("sb3"), env.get("raw")),
+        # the same budget on another task: its own env in the loop, the update timed at shape's sizes
+        "tasks": {name: {**paper_run(total_updates, env_steps, task_rate, t["env_steps_per_s"].get("loop")),
+                         "update_path": task_path}
+                  for name, t in result["env_by_task"].items()},
     }
     result["machine"]["load_average_end"] = load_average()
     cores = result["machine"]["cores"] or 1

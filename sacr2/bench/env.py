@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import torch
@@ -58,7 +58,7 @@ class _PerEnvStep:
 
 
 def trainer_runners(compose: Callable[[list[str]], object], run_dir: Path,
-                    raw: Runner) -> tuple[dict[str, Runner], int, Callable[[], None]]:
+                    raw: Runner, overrides: Sequence[str] = ()) -> tuple[dict[str, Runner], int, Callable[[], None]]:
     """Runners of one Trainer, all in env steps/s; k = ``algo.env_steps_per_update``:
 
     loop       ``Trainer._env_step(random=False)``: one online env step of the loop, no update
@@ -74,7 +74,7 @@ def trainer_runners(compose: Callable[[list[str]], object], run_dir: Path,
     """
     from sacr2.train import Trainer
 
-    cfg = compose(["algo=sac", "budget=smoke", "logger.rollout_every=0", "logger.progress=false",
+    cfg = compose(["algo=sac", *overrides, "budget=smoke", "logger.rollout_every=0", "logger.progress=false",
                    "torch_threads=1"])
     run_dir.mkdir(parents=True, exist_ok=True)
     trainer = Trainer(cfg, run_dir)
@@ -138,9 +138,9 @@ def collector_runner(task) -> tuple[Runner, Callable[[], None]]:
 
 
 def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, notes: list[str],
-              max_round_s: float | None = None) -> dict:
+              max_round_s: float | None = None, overrides: Sequence[str] = ()) -> dict:
     """Env steps/s raw, in the loop without updates and in whole loop iterations, and the loop's
-    overheads (None where n/a):
+    overheads (None where n/a), for the task that ``overrides`` choose (the default's, the reach, if none):
 
     loop_overhead      a loop iteration's time over that of its parts, k raw env steps and one
                        bare update run alternately: t_iteration / t_parts - 1
@@ -157,12 +157,12 @@ def env_rates(compose: Callable[[list[str]], object], steps: int, rounds: int, n
     threads = torch.get_num_threads()
     with tempfile.TemporaryDirectory(prefix="sacr2-bench-") as tmp:
         try:
-            cfg = compose(["algo=sac"])
+            cfg = compose(["algo=sac", *overrides])
             raw, close = raw_runner(cfg.task)
             closers.append(close)
             runners = {"raw": raw}
             try:
-                loop_runners, k, close = trainer_runners(compose, Path(tmp) / "run", raw)
+                loop_runners, k, close = trainer_runners(compose, Path(tmp) / "run", raw, overrides)
                 runners.update(loop_runners)
                 method = "trainer"
             except Exception as err:  # noqa: BLE001 - fall back to the collector, and say so

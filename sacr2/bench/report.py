@@ -99,6 +99,12 @@ def table(result: Mapping) -> str:
         f"  sb3    {_hours(sb3['total_s'])} (updates {_hours(sb3['update_s'])}, raw env {_hours(sb3['env_s'])}; "
         "its own loop overhead not counted)",
     ]
+    for name, t in (result.get("env_by_task") or {}).items():
+        rates, extrapolated = t["env_steps_per_s"], (run.get("tasks") or {}).get(name) or {}
+        lines.append(f"Environment ({name}), steps/s: raw {_num(rates.get('raw'), '{:.0f}').strip()}, in the "
+                     f"training loop without updates {_num(rates.get('loop'), '{:.0f}').strip()}; a budget=paper run "
+                     f"on it, {extrapolated.get('update_path', 'n/a')}: {_hours(extrapolated.get('total_s'))} (env + loop "
+                     f"{_hours(extrapolated.get('env_s'))})")
     m = result["machine"]
     lines += ["", f"Machine: {m['cpu']}, {m['cores']} cores, torch {m['torch']} ({m['cpu_capability']}), "
                   f"stable-baselines3 {m.get('stable_baselines3') or 'absent'}, load average {m.get('load_average_start')} "
