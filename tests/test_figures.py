@@ -262,7 +262,8 @@ def test_horizon_figure_tells_the_demo_sets_and_bonuses_apart(tmp_path):
     fig = paper.FIGURES["horizon"]
     picked = lambda i: {n: v.runs[0].path.name for n, v in paper.select(variants, fig.panels[i])}  # noqa: E731
     assert picked(0) == {"SAC+Demo*": "star", "SACR2*, b = 1": "b1", "SACR2*, b = 5, N = 9": "b5_n9"}
-    assert picked(2) == {"SAC+Demo*": "star_fast", "SACR2*, b = 1": "b1_fast", "SACR2*, b = 5, 3400 demos": "b5_pool"}
+    assert picked(2) == {"SAC+Demo*, fast demos": "star_fast", "SACR2*, b = 1, fast demos": "b1_fast",
+                         "SACR2*, b = 5, 3400 demos, fast demos": "b5_pool"}
     assert picked(4) == {"SACR2, N = 9, b = 1": "nodemo_n9_b1"}
     assert [p.kind for p in fig.panels] == ["success", "length"] * 3
     res = paper.make_figure(variants, "horizon", tmp_path / "out", window=4, reps=100, note=lambda m: None)

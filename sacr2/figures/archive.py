@@ -4,8 +4,9 @@ A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of M
 need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
 ``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length), ``.hydra/``
 (config and overrides) and ``provenance.yaml`` (the commit that produced it): itself a run folder
-for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different machines or days can be drawn together (``python -m sacr2.figures
-docs/results/runs/sota multirun/sota``; a run present in both is counted once).
+for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different
+machines or days can be drawn together (``python -m sacr2.figures docs/results/runs/sota
+multirun/sota``; a run present in both is counted once).
 """
 from __future__ import annotations
 

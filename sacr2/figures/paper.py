@@ -82,17 +82,18 @@ def _ablations(base: dict, star: str, pretrain: tuple[int, int]) -> list[Panel]:
 def _horizon_panels() -> list[Panel]:
     """Each demo set's SAC+Demo* and SACR2* bonuses: success rate, then the length of the successes."""
     panels = []
-    for demos, depth in (("default demos (mean 12.6 steps)", lambda v: v is None),
-                         ("demos timed like the agent (mean 8.6 steps)", _positive)):
+    # the fast demos' members say so in their names, so that the summary table's rows tell them apart
+    for demos, depth, tag in (("default demos (mean 12.6 steps)", lambda v: v is None, ""),
+                              ("demos timed like the agent (mean 8.6 steps)", _positive, ", fast demos")):
         star = {**SAC_DEMO_STAR, "demo.planner.goal_depth": depth}
         r2 = {**SACR2_STAR, "demo.planner.goal_depth": depth, "algo.rewards.relabel": True,
               "algo.rewards.horizon": "auto"}
-        members = (Member("SAC+Demo*", star),
-                   *(Member(f"SACR2*, b = {b:g}", {**r2, "algo.rewards.bonus": b, "demo.count": 1000})
+        members = (Member(f"SAC+Demo*{tag}", star),
+                   *(Member(f"SACR2*, b = {b:g}{tag}", {**r2, "algo.rewards.bonus": b, "demo.count": 1000})
                      for b in (1.0, 5.0, 10.0)),
-                   Member("SACR2*, b = R/(N-1)", {**r2, "algo.rewards.bonus": "auto", "demo.count": 1000}),
-                   Member("SACR2*, b = 5, 3400 demos", {**r2, "algo.rewards.bonus": 5.0, "demo.count": 3400}),
-                   Member("SACR2*, b = 5, N = 9", {**r2, "algo.rewards.bonus": 5.0, "algo.rewards.horizon": 9}))
+                   Member(f"SACR2*, b = R/(N-1){tag}", {**r2, "algo.rewards.bonus": "auto", "demo.count": 1000}),
+                   Member(f"SACR2*, b = 5, 3400 demos{tag}", {**r2, "algo.rewards.bonus": 5.0, "demo.count": 3400}),
+                   Member(f"SACR2*, b = 5, N = 9{tag}", {**r2, "algo.rewards.bonus": 5.0, "algo.rewards.horizon": 9}))
         panels += [Panel(f"Success, {demos}", members), Panel(f"Success length, {demos}", members, "length")]
     r2 = {**NO_DEMO, "algo.rewards.scheme": "sacr2", "algo.rewards.relabel": True}
     members = (Member("SAC", {**NO_DEMO, "algo.rewards.scheme": "env"}),
