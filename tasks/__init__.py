@@ -5,7 +5,7 @@ draw beside the TCP, for this project's tasks and the ManiSkill tasks it uses as
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import torch
 

@@ -69,3 +69,13 @@ def test_records_carry_the_provenance(tmp_path):
     P.record_provenance(run, 0)
     [record] = archive_runs(load_runs([run], warn=lambda _m: None), tmp_path / "records")
     assert (record / P.PROVENANCE).read_bytes() == (run / P.PROVENANCE).read_bytes()
+
+
+@pytest.mark.parametrize("text", ["{not: [yaml", "commit: abc\n"])
+def test_an_unreadable_file_is_kept_not_overwritten(repo, tmp_path, text):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / P.PROVENANCE).write_text(text)
+    P.record_provenance(run, 0)
+    assert (run / (P.PROVENANCE + ".unreadable")).read_text() == text
+    assert [e["start_update"] for e in P.read_provenance(run)] == [0]

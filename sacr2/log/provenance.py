@@ -53,17 +53,30 @@ def entry(start_update: int) -> dict[str, Any]:
 
 
 def read_provenance(run_dir: str | Path) -> list[dict[str, Any]]:
+    """The entries of ``run_dir/provenance.yaml``; [] if there is none. Raises ValueError if it is
+    not a YAML list."""
     path = Path(run_dir) / PROVENANCE
     if not path.is_file():
         return []
-    loaded = yaml.safe_load(path.read_text())
-    return loaded if isinstance(loaded, list) else []
+    try:
+        loaded = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ValueError(f"{path}: not YAML ({str(err).splitlines()[0]})") from None
+    if not isinstance(loaded, list):
+        raise ValueError(f"{path}: not a list of entries")
+    return loaded
 
 
 def record_provenance(run_dir: str | Path, start_update: int) -> Path:
-    """Append this process's entry to ``run_dir/provenance.yaml`` (written whole, then renamed)."""
+    """Append this process's entry to ``run_dir/provenance.yaml`` (written whole, then renamed). A
+    file that cannot be read is kept beside it as ``provenance.yaml.unreadable``, not overwritten."""
     path = Path(run_dir) / PROVENANCE
-    entries = read_provenance(run_dir) + [entry(start_update)]
+    try:
+        earlier = read_provenance(run_dir)
+    except ValueError:
+        path.replace(path.with_name(PROVENANCE + ".unreadable"))
+        earlier = []
+    entries = earlier + [entry(start_update)]
     tmp = path.with_name(PROVENANCE + ".tmp")
     tmp.write_text(yaml.safe_dump(entries, sort_keys=False))
     tmp.replace(path)
