@@ -90,11 +90,17 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
     with hold_run_folder(path):
         checkpoint = load_checkpoint(path / CHECKPOINT)
         if cfg.budget.updates != saved.budget.updates:  # the folder's config says what its data is
-            extended = OmegaConf.load(config)
+            extended = saved.copy()
             extended.budget.updates = cfg.budget.updates
             OmegaConf.save(extended, config)
             log.info("%s: extending the run from %d to %d updates", run_dir, saved.budget.updates, cfg.budget.updates)
         train(cfg, path, checkpoint)
+
+
+def _extends(budget: tuple) -> bool:
+    """Whether ``(old, new)`` values of budget.updates extend a run: what resume= may change."""
+    old, new = budget
+    return isinstance(new, int) and isinstance(old, int) and new > old
 
 
 def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> DictConfig:
@@ -126,7 +132,7 @@ def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> Dict
     if changed:
         raise ConfigError(f"resume={run_dir}: would change the run's outcome ({describe(changed)}); "
                           "start a new run in another folder instead")
-    if budget is not None and not (isinstance(budget[1], int) and budget[1] > budget[0]):
+    if budget is not None and not _extends(budget):
         raise ConfigError(f"resume={run_dir}: budget.updates={budget[1]}: a run can only be extended "
                           f"(it has budget.updates={budget[0]})")
     return cfg
@@ -173,8 +179,7 @@ def hydra_main(cfg: DictConfig) -> None:
                 changed = config_differences(checkpoint["config"], OmegaConf.to_container(cfg, resolve=True))
                 if changed:
                     hint = (f"; to extend it: python -m sacr2 resume={run_dir} budget.updates=N"
-                            if list(changed) == ["budget.updates"] and changed["budget.updates"][1] > changed["budget.updates"][0]
-                            else "")
+                            if list(changed) == ["budget.updates"] and _extends(changed["budget.updates"]) else "")
                     raise RunFolderError(f"{run_dir}: holds a run of another config ({describe(changed)}); "
                                          f"one config per run folder: choose another hydra.run.dir{hint}")
             train(cfg, run_dir, checkpoint)

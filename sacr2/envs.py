@@ -60,11 +60,16 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _takes(env_id: str, name: str) -> bool:
-    """Whether the registered task's constructor has a parameter ``name``."""
+@functools.cache
+def _parameters(env_id: str) -> frozenset[str]:
+    """The parameter names of the registered task's constructor."""
     from mani_skill.utils.registration import REGISTERED_ENVS
 
-    return name in inspect.signature(REGISTERED_ENVS[env_id].cls.__init__).parameters
+    return frozenset(inspect.signature(REGISTERED_ENVS[env_id].cls.__init__).parameters)
+
+
+def _takes(env_id: str, name: str) -> bool:
+    return name in _parameters(env_id)
 
 
 def task_env_kwargs(task: Mapping) -> dict[str, Any]:

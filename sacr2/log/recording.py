@@ -68,16 +68,20 @@ class Recording:
         (``tasks.scene_points``: the reach's target, the pick's cube and goal)."""
         self._at(env_step, update)
         self.stream.log("rollout/world/tcp_path", rr.LineStrips3D([tcp], colors=[[40, 140, 240]]))
+        moving = {}
         for name, (path, radius) in points.items():
-            if np.ptp(path, axis=0).max() > 1e-3:      # a fixed object (the reach's ball) has no path
+            if np.ptp(path, axis=0).max() > 1e-3:       # the pick's cube: a path, and a point per step
+                moving[name] = (path, radius)
                 self.stream.log(f"rollout/world/{name}_path", rr.LineStrips3D([path], colors=[[230, 160, 60]]))
+            else:                                       # the reach's ball: one point for the rollout
+                self.stream.log(f"rollout/world/{name}", rr.Points3D(path[:1], radii=radius, colors=[[230, 60, 60]]))
         self.stream.log("rollout/success", rr.Scalars(float(success)))
         for t in range(len(qpos)):
             self.stream.set_time("rollout_step", sequence=t)
             if t < len(frames):
                 self.stream.log("rollout/camera", rr.Image(frames[t]).compress(jpeg_quality=85))
             self.stream.log("rollout/world/tcp", rr.Points3D(tcp[t][None], radii=0.01))
-            for name, (path, radius) in points.items():
+            for name, (path, radius) in moving.items():
                 self.stream.log(f"rollout/world/{name}", rr.Points3D(path[t][None], radii=radius, colors=[[230, 60, 60]]))
             self.stream.log("rollout/joints", rr.Scalars(qpos[t]))
         self.stream.reset_time()
