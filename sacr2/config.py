@@ -107,8 +107,12 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
 # keys, the only ones ``+key=value`` may add.
 OPTIONAL_KEYS = ("task.render_backend", "task.reward_mode")
 
-# Tasks the motion planner of demo=planner / planner_fast knows (sacr2.demos.planner plans reaches).
-PLANNED_TASKS = ("ReachTarget-v1",)
+
+def _planned_tasks() -> tuple[str, ...]:
+    """The tasks with a demo script (tasks/__init__.py), imported only when demo=planner asks."""
+    from tasks import PLANNED_TASKS
+
+    return PLANNED_TASKS
 
 
 def _get(cfg: DictConfig, dotted: str) -> tuple[bool, Any]:
@@ -164,9 +168,9 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         frac = cfg.buffer.demo_fraction
         if not UNIT[0](frac):
             raise ConfigError(f"buffer.demo_fraction={frac!r} is invalid: expected {UNIT[1]} with buffer.kind=two")
-    if cfg.demo.get("source") == "planner" and cfg.task.id not in PLANNED_TASKS:
+    if cfg.demo.get("source") == "planner" and cfg.task.id not in _planned_tasks():
         raise ConfigError(f"demo.source=planner: the motion planner plans demos for "
-                          f"{', '.join(PLANNED_TASKS)}, not task.id={cfg.task.id}; use demo=none, "
+                          f"{', '.join(_planned_tasks())}, not task.id={cfg.task.id}; use demo=none, "
                           "or demo=file demo.path=FILE.h5 with a ManiSkill trajectory file of the task")
     if "target_low" in cfg.task or "target_high" in cfg.task:      # the reach's ball box
         _check_box(cfg.task.get("target_low"), cfg.task.get("target_high"))

@@ -83,11 +83,12 @@ def test_scene_points_are_the_tasks_objects():
             env.close()
 
 
-def test_planner_demos_for_pick_are_refused_in_one_line(tmp_path):
-    proc = run_cli("task=pick", "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT)
+def test_planner_demos_for_a_task_without_a_demo_script_are_refused_in_one_line(tmp_path):
+    proc = run_cli("task=pick", "task.id=PushCube-v1", "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
-    assert lines[-1].startswith("error: demo.source=planner: the motion planner plans demos for ReachTarget-v1")
+    assert lines[-1].startswith("error: demo.source=planner: the motion planner plans demos for "
+                                "ReachTarget-v1, PickCube-v1, not task.id=PushCube-v1")
     assert "Traceback" not in proc.stderr
 
 

@@ -10,3 +10,16 @@ success_reward: 100.0       # paper sec. 5: "+100 if the robot reaches the ball 
 num_envs: 1
 sim_backend: physx_cpu
 render_size: 256            # human-view camera for logged rollouts (ManiSkill's default is 512)
+# The motion-planned grasp demos (demo=planner; tasks/pick_demo.py): top-down, matched to the cube's yaw.
+grasp:
+  pregrasp: 0.05      # m above the grasp pose where the approach ends and the straight descent starts
+  height: 0.01        # m of the grasp's TCP above the cube's centre, so the fingertips keep off the padded table
+  settle_steps: 2     # control periods at rest at the grasp pose before closing (the drive lags the reference)
+  close_steps: 5      # control periods at rest while the fingers close on the cube
+  lift: 0.05          # m straight up with the cube before the carry to the goal
+  clearance: 0.005    # m the held cube's lowest point keeps above the (1 cm padded) table
+  # The pick's timing, in place of demo.planner's v_max / a_max: at the reach's 0.6 rad/s and 4 rad/s^2
+  # a pick takes 37-62 steps, past the 50-step horizon; above ~1 rad/s the drive lags the reference
+  # by more than the grasp's margins (the descent overshoots onto the table).
+  v_max: 1.0          # rad/s
+  a_max: 10.0         # rad/s^2

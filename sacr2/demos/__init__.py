@@ -7,9 +7,11 @@ The training loop needs three things from here::
     N = mean_demo_length(demos)                   # SACR2's N (paper sec. 4)
     obs = reset_to_demo(env, demo, step_index)    # SACBC's reset to a demo state
 
-Modules: robot_model (pinocchio + coal world), planner (IK, paths, timing), recorder (execution
-in the env's action space through RecordEpisode), io / loader (the file format), reset, generate,
-__main__ (CLI: ``python -m sacr2.demos task=reach demo.count=1000 demo.path=FILE.h5``).
+Modules: robot_model (pinocchio + coal world), planner (position and full-pose IK, paths,
+timing, phases joined into one reference), recorder (execution in the env's action space through
+RecordEpisode), io / loader (the file format), reset, generate, __main__ (CLI: ``python -m
+sacr2.demos task=reach demo.count=1000 demo.path=FILE.h5``). What to plan in an episode is the
+task's: its demo script in ``tasks/<task>_demo.py`` (``tasks.demo_script``).
 """
 from __future__ import annotations
 

@@ -9,9 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from sacr2.demos.io import read_meta, write_meta
-from sacr2.demos.planner import MotionPlanner, PlannerConfig
+from sacr2.demos.planner import PlannerConfig
 from sacr2.demos.recorder import GenerationStats, open_recording, record_demos
-from sacr2.demos.robot_model import load_robot_model
+from tasks import demo_script
 
 DEFAULT_DIR = Path("outputs") / "demos"
 
@@ -38,14 +38,13 @@ def planner_config(demo: Mapping) -> PlannerConfig:
 
 def generation_params(demo: Mapping, task: Mapping) -> dict[str, Any]:
     """Everything the content of a generated file depends on (the cache key)."""
+    module, _ = demo_script(str(task["id"]))
     return {
         "env_id": str(task["id"]),
         "robot": str(task["robot"]),
         "control_mode": str(task["control_mode"]),
         "max_episode_steps": int(task["max_episode_steps"]),
-        "target_radius": float(task["target_radius"]),
-        "target_low": [float(v) for v in task["target_low"]],
-        "target_high": [float(v) for v in task["target_high"]],
+        **module.demo_params(task),
         "count": int(demo["count"]),
         "seed": int(demo.get("seed", 0)),
         "keep_failures": bool(demo.get("keep_failures", False)),
@@ -54,12 +53,13 @@ def generation_params(demo: Mapping, task: Mapping) -> dict[str, Any]:
 
 
 def default_demo_path(demo: Mapping, task: Mapping) -> Path:
-    """outputs/demos/<env>_<robot>_r<radius>_box<low,high>_T<steps>_n<count>_s<seed>[_p<hash>].h5
-    (relative to cwd). Planner settings other than PlannerConfig's defaults add ``_p`` and a hash
-    of them, so demo sets planned differently (demo=planner_fast) never share a file."""
+    """outputs/demos/<env>_<robot><task part>_T<steps>_n<count>_s<seed>[_p<hash>].h5 (relative to
+    cwd); the reach's task part is ``_r<radius>_box<low,high>`` (tasks/<task>_demo.py: demo_name).
+    Planner settings other than PlannerConfig's defaults add ``_p`` and a hash of them, so demo
+    sets planned differently (demo=planner_fast) never share a file."""
     p = generation_params(demo, task)
-    box = ",".join(f"{v:g}" for v in p["target_low"] + p["target_high"])
-    name = (f"{p['env_id']}_{p['robot']}_r{p['target_radius']:g}_box{box}_T{p['max_episode_steps']}"
+    module, _ = demo_script(p["env_id"])
+    name = (f"{p['env_id']}_{p['robot']}{module.demo_name(task)}_T{p['max_episode_steps']}"
             f"_n{p['count']}_s{p['seed']}")
     defaults = {k: v for k, v in vars(PlannerConfig()).items() if k != "seed"}
     changed = {k: v for k, v in p["planner"].items() if v != defaults.get(k)}
@@ -108,8 +108,9 @@ def generate_demos(demo: Mapping, task: Mapping, path: Path | str, *, progress: 
                          source_desc="sacr2 planner: pinocchio IK + OMPL RRTConnect + toppra, pd_joint_delta_pos tracking")
     try:
         try:
-            planner = MotionPlanner(load_robot_model(params["robot"]), planner_config(demo))
-            stats = record_demos(env, planner, params["count"], params["seed"],
+            _, script_cls = demo_script(params["env_id"])
+            script = script_cls(planner_config(demo), _plain(task))
+            stats = record_demos(env, script, params["count"], params["seed"],
                                  max_attempts=demo.get("max_attempts"), keep_failures=params["keep_failures"],
                                  progress=progress)
         finally:

@@ -15,6 +15,8 @@ import numpy as np
 from sacr2.demos import _quiet
 from sacr2.demos.robot_model import RobotModel
 
+POSE_ROT_TOL = 0.01  # rad of TCP orientation error that counts as solved for a full-pose goal (pose_ik)
+
 # toppra reports every parametrization at INFO; under an INFO root logger (Hydra's) that is noise.
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
@@ -52,7 +54,36 @@ class Plan:
     qd: np.ndarray  # [T+1, nq] reference velocities
     waypoints: np.ndarray  # [W, nq] the geometric path that was timed (dense-checked)
     q_goal: np.ndarray  # [nq]
-    method: str  # "straight" or "rrtconnect"
+    method: str  # "straight" or "rrtconnect" (phases joined by Plan.then: theirs, joined by "+")
+    # [T+1] normalized gripper action sent while tracking towards q[i] (+1 open, -1 closed);
+    # None for a robot without a gripper
+    gripper: np.ndarray | None = None
+
+    def then(self, other: "Plan") -> "Plan":
+        """This plan followed by ``other``, which starts where this one ends."""
+        if not np.allclose(other.q[0], self.q[-1], atol=1e-9):
+            raise ValueError("the next phase must start where this plan ends")
+        g_self, g_other = self._commands(), other._commands()
+        return Plan(q=np.concatenate([self.q, other.q[1:]]), qd=np.concatenate([self.qd, other.qd[1:]]),
+                    waypoints=np.concatenate([self.waypoints, other.waypoints[1:]]), q_goal=other.q_goal,
+                    method=f"{self.method}+{other.method}",
+                    gripper=None if g_self is None and g_other is None else
+                    np.concatenate([self._commands(0.0), other._commands(0.0)[1:]]))
+
+    def hold(self, periods: int, gripper: float | None = None) -> "Plan":
+        """This plan, then ``periods`` control periods at rest at its last point, with the gripper
+        command ``gripper`` (default: the last one)."""
+        g = self._commands(0.0)
+        still = np.repeat(self.q[-1:], periods, axis=0)
+        return Plan(q=np.concatenate([self.q, still]), qd=np.concatenate([self.qd, np.zeros_like(still)]),
+                    waypoints=self.waypoints, q_goal=self.q_goal, method=self.method,
+                    gripper=None if self.gripper is None and gripper is None else
+                    np.concatenate([g, np.full(periods, g[-1] if gripper is None else gripper)]))
+
+    def _commands(self, default: float | None = None) -> np.ndarray | None:
+        if self.gripper is None:
+            return None if default is None else np.full(len(self.q), default)
+        return self.gripper
 
     @property
     def steps(self) -> int:
@@ -99,6 +130,40 @@ class MotionPlanner:
             q = np.clip(q + J_pinv @ err + self.cfg.ik_null_gain * null @ (q_rest - q), lo, hi)
         pos = self.robot.tcp_position(q)
         return q if np.linalg.norm(target - pos) < self.cfg.ik_tol else None
+
+    def pose_ik(self, position: np.ndarray, rotation: np.ndarray, q_seed: np.ndarray,
+                q_rest: np.ndarray | None = None) -> np.ndarray | None:
+        """A collision-free configuration with the TCP at a full world pose (within ik_tol and
+        POSE_ROT_TOL), from q_seed, then from random configurations; None if none is found."""
+        q_rest = np.asarray(q_seed if q_rest is None else q_rest, float)
+        for attempt in range(self.cfg.ik_restarts + 1):
+            q0 = q_seed if attempt == 0 else self.rng.uniform(self.robot.q_lower, self.robot.q_upper)
+            q = self._dls_pose(np.asarray(position, float), np.asarray(rotation, float), np.array(q0, float), q_rest)
+            if q is not None and not self.robot.in_collision(q):
+                return q
+        return None
+
+    def _dls_pose(self, p_goal: np.ndarray, R_goal: np.ndarray, q: np.ndarray, q_rest: np.ndarray) -> np.ndarray | None:
+        import pinocchio as pin
+
+        lo, hi = self.robot.q_lower + 1e-4, self.robot.q_upper - 1e-4
+        lam2 = self.cfg.ik_damping ** 2
+        eye6 = np.eye(6)
+        for _ in range(self.cfg.ik_iters):
+            pos, R, J = self.robot.tcp_pose_jacobian(q)
+            # 6-D error in world axes: translation, and the rotation vector log(R_goal R^T)
+            err = np.concatenate([p_goal - pos, pin.log3(R_goal @ R.T)])
+            if np.linalg.norm(err[:3]) < self.cfg.ik_tol and np.linalg.norm(err[3:]) < POSE_ROT_TOL:
+                return q
+            step = float(np.linalg.norm(err))
+            if step > 0.1:  # stay in the linear regime, as _dls does
+                err *= 0.1 / step
+            J_pinv = J.T @ np.linalg.solve(J @ J.T + lam2 * eye6, eye6)
+            null = np.eye(len(q)) - J_pinv @ J
+            q = np.clip(q + J_pinv @ err + self.cfg.ik_null_gain * null @ (q_rest - q), lo, hi)
+        pos, R = self.robot.tcp_pose(q)
+        ok = np.linalg.norm(p_goal - pos) < self.cfg.ik_tol and np.linalg.norm(pin.log3(R_goal @ R.T)) < POSE_ROT_TOL
+        return q if ok else None
 
     # ------------------------------------------------------------------ paths
     def segment_free(self, qa: np.ndarray, qb: np.ndarray, resolution: float | None = None) -> bool:
@@ -237,7 +302,17 @@ class MotionPlanner:
         q_goal = self.goal(q_start, target, radius)
         if q_goal is None:
             return None
-        found = self.path(q_start, q_goal)
+        return self.connect(q_start, q_goal)
+
+    def connect(self, q_start: np.ndarray, q_goal: np.ndarray, *, straight_only: bool = False) -> Plan | None:
+        """A timed collision-free trajectory from q_start to q_goal, at rest at both ends; None if
+        none is found (``straight_only``: the straight joint segment or nothing)."""
+        if straight_only:
+            ok = not (self.robot.in_collision(q_start) or self.robot.in_collision(q_goal)) \
+                and self.segment_free(q_start, q_goal)
+            found = (np.stack([q_start, q_goal]), "straight") if ok else None
+        else:
+            found = self.path(q_start, q_goal)
         if found is None:
             return None
         waypoints, method = found

@@ -10,13 +10,14 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
 import torch
 from tqdm import tqdm
 
-from sacr2.demos.planner import MotionPlanner, Plan
+from sacr2.demos.planner import Plan
 
 
 @dataclass
@@ -74,19 +75,30 @@ def delta_action(q_next: np.ndarray, qd_next: np.ndarray, q: np.ndarray, *, delt
     return np.clip((q_next - q + velocity_lead * qd_next) / delta_max, -1.0, 1.0)
 
 
+class DemoScript(Protocol):
+    """A task's demo planning (tasks/<task>_demo.py): what to do in an episode just reset."""
+
+    def plan(self, base: Any, q: np.ndarray) -> Plan | None: ...
+
+    def free(self, q_a: np.ndarray, q_b: np.ndarray, step: int) -> bool: ...
+
+
 class DemoRecorder:
     """Runs plan-and-execute episodes on a ``RecordEpisode``-wrapped ManiSkill env."""
 
-    def __init__(self, env: gym.Env, planner: MotionPlanner, *, keep_failures: bool = False) -> None:
+    def __init__(self, env: gym.Env, script: DemoScript, *, keep_failures: bool = False) -> None:
         from mani_skill.utils.wrappers.record import RecordEpisode
 
         if not isinstance(env, RecordEpisode):
             raise TypeError("DemoRecorder needs an env wrapped in mani_skill's RecordEpisode")
         self.env = env
         self.base = env.unwrapped
-        self.planner = planner
+        self.script = script
         self.keep_failures = keep_failures
-        arm = self.base.agent.controller.controllers["arm"].config
+        controllers = self.base.agent.controller.controllers
+        self.arm_joints = controllers["arm"].active_joint_indices.cpu().numpy()
+        self.has_gripper = "gripper" in controllers
+        arm = controllers["arm"].config
         if not (arm.use_delta and arm.normalize_action):
             raise ValueError(f"demos are recorded for a normalized delta joint controller, got {self.base.control_mode}")
         self.delta_max = float(arm.upper)
@@ -94,30 +106,32 @@ class DemoRecorder:
         self.max_steps = int(self.env.max_episode_steps)
 
     def _qpos(self) -> np.ndarray:
-        return self.base.agent.robot.get_qpos()[0].cpu().numpy().astype(np.float64)
+        """The arm's joint positions (a gripper's fingers are not planned)."""
+        return self.base.agent.robot.get_qpos()[0].cpu().numpy().astype(np.float64)[self.arm_joints]
 
     def run(self, seed: int) -> tuple[bool, int, Plan | None]:
-        """One episode from a seeded reset: plan to the episode's target, execute, flush.
+        """One episode from a seeded reset: plan the task (the script), execute, flush.
 
         Returns (success, env steps taken, plan). A successful episode is saved to the file
         (failures only with keep_failures); one whose planning failed takes no step.
         """
         self.env.reset(seed=int(seed))
         q = self._qpos()
-        target = self.base.target.pose.p[0].cpu().numpy().astype(np.float64)
-        plan = self.planner.plan(q, target, float(getattr(self.base, "target_radius", 0.0)))
+        plan = self.script.plan(self.base, q)
         if plan is None:
             return False, 0, None
         success, steps = False, 0
         for k in range(self.max_steps):
             i = min(k + 1, plan.steps)  # after the reference ends, hold its last point
             a = delta_action(plan.q[i], plan.qd[i], q, delta_max=self.delta_max, velocity_lead=self.velocity_lead)
+            if self.has_gripper:
+                a = np.append(a, 1.0 if plan.gripper is None else plan.gripper[i])
             _, _, terminated, truncated, info = self.env.step(torch.as_tensor(a, dtype=torch.float32)[None])
             steps = k + 1
             q_prev, q = q, self._qpos()
             # Saturated actions (a reference faster than the drive) leave the planned, checked path:
             # check what was executed, so every kept demo is collision-free as run.
-            if not self.planner.segment_free(q_prev, q):
+            if not self.script.free(q_prev, q, k):
                 break
             if bool(terminated[0]) or bool(truncated[0]):
                 success = bool(info["success"][0])
@@ -140,13 +154,13 @@ def episode_seeds(seed: int, n: int) -> list[int]:
     return out
 
 
-def record_demos(env: gym.Env, planner: MotionPlanner, count: int, seed: int, *, max_attempts: int | None = None,
+def record_demos(env: gym.Env, script: DemoScript, count: int, seed: int, *, max_attempts: int | None = None,
                  keep_failures: bool = False, progress: bool = False) -> GenerationStats:
     """Record ``count`` successful demos (stops after ``max_attempts`` tries, default 2 * count + 10).
 
     ``progress`` shows a tqdm bar, and only when stderr is a terminal.
     """
-    recorder = DemoRecorder(env, planner, keep_failures=keep_failures)
+    recorder = DemoRecorder(env, script, keep_failures=keep_failures)
     max_attempts = max_attempts or 2 * count + 10
     stats = GenerationStats()
     start = time.perf_counter()

@@ -1,7 +1,11 @@
-"""Kinematic + collision model of the Panda stick for planning (pinocchio, coal), in the world frame.
+"""Kinematic + collision model of a Panda for planning (pinocchio, coal), in the world frame.
 
-The model mirrors the simulated scene of tasks/reach.py: the robot base at ``ROBOT_BASE_POS`` (no
-rotation), ManiSkill's table as a box whose top is z = 0, and the floor. Self-collision pairs come
+The model mirrors ManiSkill's table scene (tasks/reach.py, PickCube-v1): the robot base at
+``ROBOT_BASE_POS`` (no rotation), ManiSkill's table as a box whose top is z = 0, and the floor.
+Joints that a plan does not move (the gripper's fingers) are locked at a given opening, so a
+configuration is the arm's 7 joints. Boxes can be added for the objects of a task (:meth:`RobotModel.add_box`):
+fixed in the world (an obstacle) or held at the TCP (an object in the gripper), each switched on and
+off per planning phase. Self-collision pairs come
 from the URDF minus the SRDF's disabled pairs; every moving link is checked against table and floor
 (link0 is bolted to the table, pinocchio skips it as it hangs on the universe joint). Meshes are
 replaced by their convex hulls, as PhysX does for the simulated links.
@@ -43,6 +47,8 @@ class RobotModel:
     data: pin.Data = field(init=False, repr=False)
     gdata: pin.GeometryData = field(init=False, repr=False)
 
+    _boxes: dict[str, tuple[int, list[int]]] = field(init=False, repr=False, default_factory=dict)
+
     def __post_init__(self) -> None:
         self.data = self.model.createData()
         self.gdata = pin.GeometryData(self.geom)
@@ -68,6 +74,18 @@ class RobotModel:
         pin.forwardKinematics(self.model, self.data, q)
         return pin.updateFramePlacement(self.model, self.data, self.tcp_frame).translation + self.base_pos
 
+    def tcp_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World (position, rotation matrix) of the TCP at q."""
+        pin.forwardKinematics(self.model, self.data, q)
+        oMf = pin.updateFramePlacement(self.model, self.data, self.tcp_frame)
+        return oMf.translation + self.base_pos, oMf.rotation.copy()
+
+    def tcp_pose_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(world TCP position, rotation, 6 x nq Jacobian [linear; angular] in world axes) at q."""
+        J = pin.computeFrameJacobian(self.model, self.data, q, self.tcp_frame, pin.LOCAL_WORLD_ALIGNED)
+        oMf = self.data.oMf[self.tcp_frame]
+        return oMf.translation + self.base_pos, oMf.rotation.copy(), J
+
     def tcp_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(world TCP position, 3 x nq positional Jacobian) at q, from one kinematics pass."""
         J = pin.computeFrameJacobian(self.model, self.data, q, self.tcp_frame, pin.LOCAL_WORLD_ALIGNED)
@@ -85,20 +103,69 @@ class RobotModel:
         pin.computeCollisions(self.model, self.data, self.geom, self.gdata, q, False)
         names = [g.name for g in self.geom.geometryObjects]
         return [(names[p.first], names[p.second]) for k, p in enumerate(self.geom.collisionPairs)
-                if self.gdata.collisionResults[k].isCollision()]
+                if self.gdata.activeCollisionPairs[k] and self.gdata.collisionResults[k].isCollision()]
+
+    def add_box(self, name: str, half_size: np.ndarray, *, at_tcp: bool = False) -> None:
+        """A box checked against the robot (fixed in the world; placed by :meth:`place`), or with
+        ``at_tcp`` one held at the TCP (centred on it), checked against the table and the floor.
+        Every box is switched off after this (:meth:`enable`): boxes are added before planning."""
+        if name in self._boxes:
+            raise ValueError(f"the robot model already has a box {name!r}")
+        shape = coal.Box(*(2 * np.asarray(half_size, float)))
+        if at_tcp:
+            frame = self.model.frames[self.tcp_frame]
+            obj = pin.GeometryObject(name, frame.parentJoint, frame.parentFrame, frame.placement, shape)
+            others = [i for i, g in enumerate(self.geom.geometryObjects) if g.name in ("table", "floor")]
+        else:
+            obj = pin.GeometryObject(name, 0, 0, pin.SE3.Identity(), shape)
+            others = [i for i, g in enumerate(self.geom.geometryObjects) if g.parentJoint != 0]
+        oid = self.geom.addGeometryObject(obj)
+        for i in others:
+            self.geom.addCollisionPair(pin.CollisionPair(i, oid))
+        pairs = [k for k, p in enumerate(self.geom.collisionPairs) if oid in (p.first, p.second)]
+        self.gdata = pin.GeometryData(self.geom)
+        self._boxes[name] = (oid, pairs)
+        for other in self._boxes:  # a new GeometryData starts with every pair active
+            self.enable(other, False)
+
+    def place(self, name: str, position: np.ndarray, rotation: np.ndarray | None = None) -> None:
+        """Put the world box ``name`` at a world pose."""
+        oid, _ = self._boxes[name]
+        rot = np.eye(3) if rotation is None else np.asarray(rotation, float)
+        self.geom.geometryObjects[oid].placement = pin.SE3(rot, np.asarray(position, float) - self.base_pos)
+
+    def enable(self, name: str, on: bool = True) -> None:
+        """Switch the collision checks of box ``name`` on or off."""
+        for k in self._boxes[name][1]:
+            if on:
+                self.gdata.activateCollisionPair(k)
+            else:
+                self.gdata.deactivateCollisionPair(k)
 
 
-def load_robot_model(robot: str = "panda_stick", *, table_padding: float = 0.01) -> RobotModel:
+def load_robot_model(robot: str = "panda_stick", *, table_padding: float = 0.01, urdf_name: str | None = None,
+                     locked: dict[str, float] | None = None) -> RobotModel:
     """Load the URDF/SRDF shipped in the mani-skill package, add table and floor obstacles.
 
     ``table_padding`` raises the table's top (m) so plans keep a margin the PD tracking may eat.
+    ``urdf_name``: the asset's file stem when it differs from the robot's name (ManiSkill's
+    ``panda`` is ``panda_v2``). ``locked``: joint name -> position for joints that stay fixed.
     """
     asset_dir = panda_asset_dir()
-    urdf, srdf = asset_dir / f"{robot}.urdf", asset_dir / f"{robot}.srdf"
+    stem = urdf_name or robot
+    urdf, srdf = asset_dir / f"{stem}.urdf", asset_dir / f"{stem}.srdf"
     if not urdf.is_file():
         raise FileNotFoundError(f"no URDF for robot {robot!r} at {urdf}")
     model = pin.buildModelFromUrdf(str(urdf))
     geom = pin.buildGeomFromUrdf(model, str(urdf), pin.GeometryType.COLLISION, package_dirs=[str(asset_dir)])
+    if locked:
+        unknown = sorted(set(locked) - set(model.names))
+        if unknown:
+            raise ValueError(f"robot {robot!r} has no joints {unknown} to lock")
+        q_ref = pin.neutral(model)
+        for name, value in locked.items():
+            q_ref[model.joints[model.getJointId(name)].idx_q] = value
+        model, geom = pin.buildReducedModel(model, geom, [model.getJointId(n) for n in locked], q_ref)
     # PhysX collides convex hulls of these meshes; GJK on hulls is also ~7x faster than BVH pairs.
     for g in geom.geometryObjects:
         if isinstance(g.geometry, coal.BVHModelBase):
