@@ -15,6 +15,9 @@ Phases (each a collision-free joint motion, timed by toppra and at rest at its e
    checked against the table too; then hold there, at rest, which
    PickCube-v1's success needs (cube within 2.5 cm of the goal, every arm joint under 0.2 rad/s).
 
+Executed steps are checked too (:meth:`PickScript.free`): a demo whose hand came near the table
+is not kept.
+
 The grasp is full-pose IK (sacr2.demos.planner.MotionPlanner.pose_ik): the TCP's approach axis
 (its z) points down and its closing axis (its y) is normal to one of the cube's side faces, the
 one of the four that turns the wrist least from where it starts.
@@ -36,6 +39,8 @@ from sacr2.demos.robot_model import load_robot_model
 FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
 FINGER_OPEN = 0.04  # m per finger: the Panda's full opening (the gripper action's +1)
 OPEN, CLOSED = 1.0, -1.0  # normalized gripper actions: targets 0.04 and -0.01 m per finger
+PLAN_PADDING = 0.01  # m over the table that plans keep: a margin for the PD drive's tracking error
+EXECUTED_PADDING = 0.002  # m over the table that an executed demo's hand must keep
 
 
 @dataclass(frozen=True)
@@ -102,16 +107,24 @@ class PickScript:
         self.grasp = grasp_config(task)
         cfg = replace(cfg, v_max=self.grasp.v_max, a_max=self.grasp.a_max)
         self.half = float(cube_half_size)
-        self.table_padding = 0.01  # load_robot_model's default margin on the table's top
         robot = str(task["robot"])
-        free = load_robot_model(robot, urdf_name="panda_v2", locked=dict.fromkeys(FINGERS, FINGER_OPEN))
+        if robot != "panda":
+            raise ValueError(f"task.robot={robot}: the pick demos are planned for ManiSkill's panda")
+        free = load_robot_model(robot, urdf_name="panda_v2", table_padding=PLAN_PADDING,
+                                locked=dict.fromkeys(FINGERS, FINGER_OPEN))
         free.add_box("cube", [self.half] * 3)
         # Fingers on the cube's faces, the cube held at the TCP: what the carry must keep off the table.
-        held = load_robot_model(robot, urdf_name="panda_v2", locked=dict.fromkeys(FINGERS, self.half))
-        held.add_box("held", [self.half] * 3, at_tcp=True)
+        held = load_robot_model(robot, urdf_name="panda_v2", table_padding=PLAN_PADDING,
+                                locked=dict.fromkeys(FINGERS, self.half))
+        # the TCP's z axis points down at the grasp, so the cube's centre is grasp.height along it
+        held.add_box("held", [self.half] * 3, at_tcp=True, offset=[0.0, 0.0, self.grasp.height])
         self.open_hand = MotionPlanner(free, cfg)
         self.holding = MotionPlanner(held, cfg)
-        self._grasped_at = self._carry_at = 0  # reference indices where the close and the carry start
+        self._executed_open, self._executed_closed = (
+            MotionPlanner(load_robot_model(robot, urdf_name="panda_v2", table_padding=EXECUTED_PADDING,
+                                           locked=dict.fromkeys(FINGERS, width)), cfg)
+            for width in (FINGER_OPEN, self.half))
+        self._grasped_at = 0  # reference index where the close starts
 
     def plan(self, base: Any, q: np.ndarray) -> Plan | None:
         """The whole pick from arm configuration q; None if a phase finds no motion."""
@@ -124,7 +137,7 @@ class PickScript:
         _, R0 = self.open_hand.robot.tcp_pose(q)
         R = top_down_rotation(grasp_yaw(cube_yaw, math.atan2(R0[1, 1], R0[0, 1])))
         up = np.array([0.0, 0.0, 1.0])
-        lowest = self.half + self.table_padding + self.grasp.clearance  # the held cube's centre, at least
+        lowest = self.half + PLAN_PADDING + self.grasp.clearance  # the held cube's centre, at least
         # the TCP's target: the held cube's centre lies grasp.height below it
         carry_to = np.array([goal[0], goal[1], max(goal[2], lowest) + self.grasp.height])
 
@@ -153,14 +166,15 @@ class PickScript:
             phase.gripper = np.full(len(phase.q), g)
         grasped = approach.then(descend).hold(self.grasp.settle_steps).hold(self.grasp.close_steps, CLOSED)
         lifted = grasped.then(lift)
-        self._grasped_at, self._carry_at = grasped.steps, lifted.steps
+        self._grasped_at = grasped.steps
         return lifted.then(carry)
 
     def free(self, q_a: np.ndarray, q_b: np.ndarray, step: int) -> bool:
         """The executed motion from q_a to q_b (control step ``step``, towards reference index
-        step + 1) is collision-free: the open hand against the table up to the grasp, the closed
-        hand in the lift, the closed hand and the held cube in the carry."""
-        if step < self._grasped_at:
-            return self.open_hand.segment_free(q_a, q_b)
-        self.holding.robot.enable("held", step >= self._carry_at)
-        return self.holding.segment_free(q_a, q_b)
+        step + 1) keeps the hand EXECUTED_PADDING off the table: open up to the grasp, closed after.
+
+        Plans keep PLAN_PADDING; under the held cube's weight the PD drive sags up to ~1.5 cm
+        below a planned carry, so a carry to a goal near the table sets the cube down on it, which
+        is fine, while the fingers stay clear of it."""
+        model = self._executed_open if step < self._grasped_at else self._executed_closed
+        return model.segment_free(q_a, q_b)

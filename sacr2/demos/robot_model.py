@@ -105,16 +105,19 @@ class RobotModel:
         return [(names[p.first], names[p.second]) for k, p in enumerate(self.geom.collisionPairs)
                 if self.gdata.activeCollisionPairs[k] and self.gdata.collisionResults[k].isCollision()]
 
-    def add_box(self, name: str, half_size: np.ndarray, *, at_tcp: bool = False) -> None:
+    def add_box(self, name: str, half_size: np.ndarray, *, at_tcp: bool = False,
+                offset: np.ndarray | None = None) -> None:
         """A box checked against the robot (fixed in the world; placed by :meth:`place`), or with
-        ``at_tcp`` one held at the TCP (centred on it), checked against the table and the floor.
+        ``at_tcp`` one held at the TCP (its centre ``offset`` from it, in the TCP's frame), checked
+        against the table and the floor.
         Every box is switched off after this (:meth:`enable`): boxes are added before planning."""
         if name in self._boxes:
             raise ValueError(f"the robot model already has a box {name!r}")
         shape = coal.Box(*(2 * np.asarray(half_size, float)))
         if at_tcp:
             frame = self.model.frames[self.tcp_frame]
-            obj = pin.GeometryObject(name, frame.parentJoint, frame.parentFrame, frame.placement, shape)
+            at = frame.placement * pin.SE3(np.eye(3), np.zeros(3) if offset is None else np.asarray(offset, float))
+            obj = pin.GeometryObject(name, frame.parentJoint, frame.parentFrame, at, shape)
             others = [i for i, g in enumerate(self.geom.geometryObjects) if g.name in ("table", "floor")]
         else:
             obj = pin.GeometryObject(name, 0, 0, pin.SE3.Identity(), shape)
