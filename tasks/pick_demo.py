@@ -24,8 +24,6 @@ one of the four that turns the wrist least from where it starts.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
@@ -77,11 +75,9 @@ def demo_params(task: Mapping) -> dict[str, Any]:
 
 def demo_name(task: Mapping) -> str:
     """The demo file name's task part: none for the default grasp, else ``_g`` and a hash of it."""
-    grasp = vars(grasp_config(task))
-    changed = {k: v for k, v in grasp.items() if v != getattr(GraspConfig, k)}
-    if not changed:
-        return ""
-    return "_g" + hashlib.sha256(json.dumps(changed, sort_keys=True).encode()).hexdigest()[:8]
+    from sacr2.demos.generate import settings_suffix
+
+    return settings_suffix("_g", vars(grasp_config(task)), vars(GraspConfig()))
 
 
 def top_down_rotation(closing_yaw: float) -> np.ndarray:

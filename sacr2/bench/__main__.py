@@ -127,7 +127,7 @@ def run(bench, compose) -> dict:
     result["paper_run"] = {
         "mechanism": mech, "threads": threads[0], "config": list(bench.paper_run),
         "sacr2": paper_run(total_updates, env_steps, rate, env.get("loop"), demos, result.get("demos_per_s")),
-        "sacr2_compiled": paper_run(total_updates, env_steps, first["updates_per_s"].get(f"{mech}_compiled"),
+        "sacr2_compiled": paper_run(total_updates, env_steps, compiled_rate,
                                     env.get("loop"), demos, result.get("demos_per_s")),
         "sb3": paper_run(total_updates, env_steps, first["updates_per_s"].get("sb3"), env.get("raw")),
         # the same budget on another task: its own env in the loop, the update timed at shape's sizes

@@ -61,12 +61,17 @@ def default_demo_path(demo: Mapping, task: Mapping) -> Path:
     module, _ = demo_script(p["env_id"])
     name = (f"{p['env_id']}_{p['robot']}{module.demo_name(task)}_T{p['max_episode_steps']}"
             f"_n{p['count']}_s{p['seed']}")
-    defaults = {k: v for k, v in vars(PlannerConfig()).items() if k != "seed"}
-    changed = {k: v for k, v in p["planner"].items() if v != defaults.get(k)}
-    if changed:
-        key = json.dumps(changed, sort_keys=True).encode()
-        name += f"_p{hashlib.sha256(key).hexdigest()[:8]}"
+    name += settings_suffix("_p", p["planner"], vars(PlannerConfig()))
     return DEFAULT_DIR / f"{name}.h5"
+
+
+def settings_suffix(tag: str, values: Mapping[str, Any], defaults: Mapping[str, Any]) -> str:
+    """``tag`` and a hash of the settings in ``values`` that differ from ``defaults``; "" if none do.
+    Keeps the default set's file name short and gives every other set its own."""
+    changed = {k: v for k, v in values.items() if v != defaults.get(k)}
+    if not changed:
+        return ""
+    return tag + hashlib.sha256(json.dumps(changed, sort_keys=True).encode()).hexdigest()[:8]
 
 
 def resolve_path(demo: Mapping, task: Mapping) -> Path:

@@ -63,27 +63,25 @@ class Plan:
         """This plan followed by ``other``, which starts where this one ends."""
         if not np.allclose(other.q[0], self.q[-1], atol=1e-9):
             raise ValueError("the next phase must start where this plan ends")
-        g_self, g_other = self._commands(), other._commands()
         return Plan(q=np.concatenate([self.q, other.q[1:]]), qd=np.concatenate([self.qd, other.qd[1:]]),
                     waypoints=np.concatenate([self.waypoints, other.waypoints[1:]]), q_goal=other.q_goal,
                     method=f"{self.method}+{other.method}",
-                    gripper=None if g_self is None and g_other is None else
-                    np.concatenate([self._commands(0.0), other._commands(0.0)[1:]]))
+                    gripper=None if self.gripper is None and other.gripper is None else
+                    np.concatenate([self._commands(), other._commands()[1:]]))
 
     def hold(self, periods: int, gripper: float | None = None) -> "Plan":
         """This plan, then ``periods`` control periods at rest at its last point, with the gripper
         command ``gripper`` (default: the last one)."""
-        g = self._commands(0.0)
+        g = self._commands()
         still = np.repeat(self.q[-1:], periods, axis=0)
         return Plan(q=np.concatenate([self.q, still]), qd=np.concatenate([self.qd, np.zeros_like(still)]),
                     waypoints=self.waypoints, q_goal=self.q_goal, method=self.method,
                     gripper=None if self.gripper is None and gripper is None else
                     np.concatenate([g, np.full(periods, g[-1] if gripper is None else gripper)]))
 
-    def _commands(self, default: float | None = None) -> np.ndarray | None:
-        if self.gripper is None:
-            return None if default is None else np.full(len(self.q), default)
-        return self.gripper
+    def _commands(self) -> np.ndarray:
+        """The gripper commands, open (+1, what the recorder sends for a plan without any) if None."""
+        return np.ones(len(self.q)) if self.gripper is None else self.gripper
 
     @property
     def steps(self) -> int:
@@ -175,12 +173,16 @@ class MotionPlanner:
                 return False
         return True
 
-    def path(self, q_start: np.ndarray, q_goal: np.ndarray) -> tuple[np.ndarray, str] | None:
-        """Waypoints [W, nq] of a collision-free joint path: the straight line if free, else RRTConnect."""
+    def path(self, q_start: np.ndarray, q_goal: np.ndarray, *,
+             straight_only: bool = False) -> tuple[np.ndarray, str] | None:
+        """Waypoints [W, nq] of a collision-free joint path: the straight line if free, else
+        RRTConnect (or, with ``straight_only``, None)."""
         if self.robot.in_collision(q_start) or self.robot.in_collision(q_goal):
             return None
         if self.segment_free(q_start, q_goal):
             return np.stack([q_start, q_goal]), "straight"
+        if straight_only:
+            return None
         waypoints = self._rrt_connect(q_start, q_goal)
         return None if waypoints is None else (waypoints, "rrtconnect")
 
@@ -307,12 +309,7 @@ class MotionPlanner:
     def connect(self, q_start: np.ndarray, q_goal: np.ndarray, *, straight_only: bool = False) -> Plan | None:
         """A timed collision-free trajectory from q_start to q_goal, at rest at both ends; None if
         none is found (``straight_only``: the straight joint segment or nothing)."""
-        if straight_only:
-            ok = not (self.robot.in_collision(q_start) or self.robot.in_collision(q_goal)) \
-                and self.segment_free(q_start, q_goal)
-            found = (np.stack([q_start, q_goal]), "straight") if ok else None
-        else:
-            found = self.path(q_start, q_goal)
+        found = self.path(q_start, q_goal, straight_only=straight_only)
         if found is None:
             return None
         waypoints, method = found
