@@ -16,10 +16,27 @@ def _compose(*overrides):
 
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
 HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast"}  # docs/horizon.md
+SECOND_TASK = {"pick"}
 
 
-def test_the_four_paper_figures_and_the_horizon_study_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY
+def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK
+
+
+def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
+    variants = _compose("+experiment=pick").hydra.sweeper.params.variant.split(",")
+    runs = {v: _compose("+experiment=pick", f"variant={v}") for v in variants}
+    assert {r.task.id for r in runs.values()} == {"PickCube-v1"}
+    assert runs["sac"].demo.source == "none"
+    assert all(runs[v].demo.source == "planner" for v in ("sac_demo", "sac_demo_star", "sacr2_b1", "sacr2_star_b1"))
+    for v in ("sacr2_b1", "sacr2_star_b1"):
+        assert runs[v].algo.rewards.scheme == "sacr2"
+        assert (runs[v].algo.rewards.bonus, runs[v].algo.rewards.horizon) == (1.0, "auto")
+    assert not runs["sacr2_b1"].algo.bc.enabled and runs["sacr2_star_b1"].algo.bc.enabled
+    # SACR2 at b = 1 differs from the paper's SACR2 only in the bonus
+    a, b = OmegaConf.to_container(runs["sacr2_b1"].algo), OmegaConf.to_container(_v("sacr2").algo)
+    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
+    assert a == b
 
 
 def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default_ones():

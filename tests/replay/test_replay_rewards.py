@@ -77,3 +77,26 @@ def test_assigner_from_config(make_episode):
     torch.testing.assert_close(RewardAssigner.from_config({"scheme": "sqil"}, demos, R)(ep), torch.zeros(8))
     with pytest.raises(ValueError):
         RewardAssigner(scheme="her")
+
+
+def _discounted(rewards, gamma: float = 0.99) -> float:
+    return sum(gamma**t * float(r) for t, r in enumerate(rewards))
+
+
+def test_a_relabelled_success_pays_more_the_slower_it_is_iff_b_exceeds_r_times_1_minus_gamma(make_episode):
+    """The horizon study's incentive (docs/horizon.md, 'What the rewards say'): the discounted return
+    of a relabelled success of L steps, G(L) = R + (b - R(1-gamma)) (1 - gamma^(L-1)) / (1 - gamma)
+    for L <= N, is flat in L at b = R(1-gamma) = 1, grows with L up to N above it, falls below it."""
+    N = 9
+
+    def returns(b):
+        return [_discounted(sacr2_rewards(make_episode(L, terminated=True, reward=[0.0] * (L - 1) + [R]), b, N))
+                for L in range(1, 16)]
+
+    flat, slow, fast = returns(1.0), returns(5.0), returns(0.5)
+    assert flat[:N] == pytest.approx([100.0] * N)  # 1 * (1 - 0.99^(L-1)) / 0.01 + 0.99^(L-1) * 100 = 100
+    # b = 5, by hand: 5 * (1 - 0.99^8) / 0.01 + 0.99^8 * 100 = 38.628 + 92.274 at L = N = 9
+    assert slow[N - 1] == pytest.approx(130.902, abs=1e-3)
+    assert max(range(15), key=slow.__getitem__) == N - 1  # the best success takes exactly N steps
+    assert slow[N] == pytest.approx(0.99 * slow[N - 1])  # past N only the last N-1 are relabelled
+    assert max(range(15), key=fast.__getitem__) == 0  # b < 1: the quickest success pays most

@@ -1,0 +1,18 @@
+# @package _global_
+# The paper's question on a second task (README, "The pick task"): SAC, SAC+Demo, SAC+Demo*, SACR2
+# and SACR2* on ManiSkill's PickCube-v1 with its motion-planned grasp demos (tasks/pick_demo.py).
+# SACR2's b = 1 = R (1 - gamma), as the horizon study concludes (docs/horizon.md: any larger b makes
+# postponing the terminal reward pay); N = auto, the pick demos' mean length.
+# The budget is budget=paper until SAC+Demo*'s seed 0 shows whether it solves the task within it.
+# python -m sacr2 +experiment=pick -m
+defaults:
+  - override /task: pick
+
+hydra:
+  sweeper:
+    params:
+      variant: sac,sac_demo,sac_demo_star,sacr2_b1,sacr2_star_b1
+      seed: 0,1,2,3
+  sweep:
+    dir: multirun/pick
+    subdir: ${hydra:runtime.choices.variant}_s${seed}
