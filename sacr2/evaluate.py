@@ -1,11 +1,13 @@
-"""python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [device=cpu]: measure a
-run's checkpoint.
+"""python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false] [device=cpu]:
+measure a run's checkpoint.
 
 The agent of ``RUN_DIR/checkpoint.pt`` acts deterministically (the mean action, tanh of the
 actor's mean) for ``episodes`` episodes of the run's own task. Prints the success rate with a 95%
 Wilson confidence interval and the mean length of the successful episodes; writes
 ``RUN_DIR/eval/eval.json`` and, with ``record=true``, ``RUN_DIR/eval/eval.rrd`` (camera frames,
-TCP path and target of every episode, on an ``eval_episode`` timeline).
+TCP path and target of every episode, on an ``eval_episode`` timeline). With ``values=true`` each
+episode also gets the critic's value of every step it took, and the summary their mean by steps
+before the success (``sacr2.values``: does being farther from the success cost value?).
 
 Reset seeds: episode i resets with ``EVAL_SEED_BASE + derive_seed(seed, "eval", i)``, a number in
 [2**31, 2**32). Training episodes and logged rollouts reset with ``derive_seed(...)`` < 2**31, and
@@ -34,14 +36,15 @@ from sacr2.seeding import derive_seed
 EVAL_SEED_BASE = 2**31  # above every seed derive_seed gives (31 bits): see the module doc
 Z_95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
-DEFAULTS: dict[str, Any] = {"episodes": 100, "seed": 0, "record": True, "device": "cpu"}
+DEFAULTS: dict[str, Any] = {"episodes": 100, "seed": 0, "record": True, "values": False, "device": "cpu"}
 RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "episodes": POSITIVE_INT,
     "seed": NON_NEGATIVE_INT,
     "record": BOOL,
+    "values": BOOL,
     "device": (lambda v: v == "cpu" or v == "cuda" or str(v).startswith("cuda:"), "cpu, cuda or cuda:N"),
 }
-USAGE = "usage: python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [device=cpu]"
+USAGE = "usage: python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false] [device=cpu]"
 
 
 # -- command line ------------------------------------------------------------------------------
@@ -159,6 +162,8 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
             rec.close()
     summary = {"run_dir": str(run_dir), "checkpoint": _checkpoint_info(counters),
                **summarise(rollouts, options["seed"]), "recording": rrd.name if rec is not None else None}
+    if options["values"]:
+        summary |= _values(agent, rollouts, summary["outcomes"])
     (out / "eval.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 
@@ -168,6 +173,16 @@ def _record(rec, episode: int, r: Rollout, counters: dict[str, Any]) -> None:
     # of them here); the eval_episode timeline tells the episodes apart. It clears the time after.
     rec.stream.set_time("eval_episode", sequence=episode)
     rec.rollout(r.frames, r.tcp, r.points, r.qpos, r.success, int(counters["env_steps"]), int(counters["updates"]))
+
+
+def _values(agent, rollouts: Sequence[Rollout], outcomes: list[dict[str, Any]]) -> dict[str, Any]:
+    from sacr2.values import critic_values, profile_by_steps_to_go
+
+    values = [critic_values(agent, r.obs, r.action) for r in rollouts]
+    for outcome, q in zip(outcomes, values):
+        outcome["q"] = [round(float(v), 4) for v in q]
+    wins = [q for q, r in zip(values, rollouts) if r.success]
+    return {"alpha": float(agent.alpha), "values_by_steps_to_go": profile_by_steps_to_go(wins)}
 
 
 def _checkpoint_info(counters: dict[str, Any]) -> dict[str, Any]:
@@ -183,6 +198,10 @@ def report(summary: dict[str, Any]) -> str:
         f"(95% Wilson interval), {summary['successes']}/{summary['episodes']} episodes, seed {summary['seed']}",
         "mean length of successful episodes: " + (f"{length:.1f} env steps" if length is not None else "- (none)"),
     ]
+    if "values_by_steps_to_go" in summary:
+        rows = [r for r in summary["values_by_steps_to_go"] if r["episodes"] >= 3]
+        lines.append("critic's value k steps before the success (mean over successes): "
+                     + (", ".join(f"k={r['steps_to_go']} {r['mean']:.1f}" for r in rows) or "- (fewer than 3)"))
     return "\n".join(lines)
 
 

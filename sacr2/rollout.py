@@ -18,6 +18,8 @@ class Rollout:
     tcp: np.ndarray  # [length + 1, 3] TCP positions
     qpos: np.ndarray  # [length + 1, dof] joint positions
     points: dict[str, tuple[np.ndarray, float]]  # the task's objects (tasks.scene_points): ([length + 1, 3], radius)
+    obs: np.ndarray  # [length, O] the agent's observation before each action
+    action: np.ndarray  # [length, A] the actions taken
 
 
 def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) -> Rollout:
@@ -27,7 +29,7 @@ def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) ->
     base = env.unwrapped
     obs, _ = env.reset(seed=seed)
     frames = [base.render()[0].cpu().numpy()] if render else []
-    tcp, qpos, points, success, length = [], [], [], False, 0
+    tcp, qpos, points, seen, taken, success, length = [], [], [], [], [], False, 0
 
     def look() -> None:
         tcp.append(base.agent.tcp.pose.p[0].cpu().numpy())
@@ -37,6 +39,8 @@ def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) ->
     for length in range(1, max_steps + 1):
         look()
         action = agent.act(obs.float().to(device), deterministic=True).cpu()
+        seen.append(obs[0].float().cpu().numpy())
+        taken.append(action[0].numpy())
         obs, _, term, trunc, info = env.step(action)
         if render:
             frames.append(base.render()[0].cpu().numpy())
@@ -45,4 +49,4 @@ def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) ->
             break
     look()
     paths = {k: (np.stack([p[k][0] for p in points]), r) for k, (_, r) in points[0].items()}
-    return Rollout(seed, success, length, frames, np.stack(tcp), np.stack(qpos), paths)
+    return Rollout(seed, success, length, frames, np.stack(tcp), np.stack(qpos), paths, np.stack(seen), np.stack(taken))

@@ -81,6 +81,35 @@ def test_the_policy_is_deterministic_record_false_writes_no_recording_seed_picks
         (run_dir / "eval" / "eval.json").write_text(json.dumps(first))
 
 
+def test_values_true_gives_every_step_the_critics_value_of_the_action_taken(run_dir, recorded):
+    from sacr2.evaluate import build_agent, load_run
+    from sacr2.values import critic_values
+
+    _, first = recorded
+    try:
+        assert main([str(run_dir), "episodes=2", "record=false", "values=true"]) == 0
+        ev = json.loads((run_dir / "eval" / "eval.json").read_text())
+    finally:  # later tests of this module read the recorded evaluation
+        (run_dir / "eval" / "eval.json").write_text(json.dumps(first))
+    # the same episodes as without values: the critic only looks
+    assert [{k: v for k, v in o.items() if k != "q"} for o in ev["outcomes"]] == first["outcomes"][:2]
+    assert [len(o["q"]) for o in ev["outcomes"]] == [o["length"] for o in ev["outcomes"]]
+    # the first step's value, recomputed from the checkpoint at the reset observation and the
+    # deterministic action there
+    from sacr2.envs import make_env
+    state, cfg = load_run(run_dir)
+    env = make_env(cfg.task, render=False, num_envs=1)
+    agent = build_agent(state, cfg, env, "cpu")
+    obs, _ = env.reset(seed=ev["outcomes"][0]["reset_seed"])
+    action = agent.act(obs.float(), deterministic=True)
+    env.close()
+    q0 = critic_values(agent, obs.float().numpy(), action.numpy())[0]
+    assert ev["outcomes"][0]["q"][0] == pytest.approx(q0, abs=1e-3)
+    wins = [o for o in ev["outcomes"] if o["success"]]
+    assert [r["episodes"] for r in ev["values_by_steps_to_go"]][:1] == ([len(wins)] if wins else [])
+    assert ev["alpha"] > 0
+
+
 def test_a_folder_without_a_checkpoint_is_refused_in_one_line(tmp_path):
     (tmp_path / "not_a_run").mkdir()
     proc = run_module("sacr2.evaluate", tmp_path / "not_a_run", "episodes=5", timeout=120)
@@ -105,7 +134,8 @@ def test_bad_options_are_refused(argv, message, capsys):
 
 def test_options_override_the_defaults():
     path, options = parse_args(["seed=3", "RUN", "record=false", "episodes=7"])
-    assert (path, options) == (Path("RUN"), {"episodes": 7, "seed": 3, "record": False, "device": "cpu"})
+    assert (path, options) == (Path("RUN"), {"episodes": 7, "seed": 3, "record": False, "values": False,
+                                             "device": "cpu"})
 
 
 def test_reset_seeds_are_disjoint_from_training_rollouts_and_demos():

@@ -1,0 +1,5 @@
+- variant=sac_demo_star
+- seed=3
+- +experiment=sota_fast
+- algo.compile=True
+- logger.rollout_every=2000
