@@ -1,0 +1,5 @@
+- variant=sacr2_star_b5_3400
+- seed=3
+- +experiment=sota_fast
+- algo.compile=True
+- logger.rollout_every=2000
