@@ -84,13 +84,13 @@ class TensorStorage:
         self._slots = self._layout(specs)
         self._vectors = [n for n, s in self._slots.items() if s.shape]
         self._scalars = [n for n, s in self._slots.items() if not s.shape]
-        start = max((s.stop for s in self._slots.values()), default=0)
+        width = max((s.stop for s in self._slots.values()), default=0)
         self._splits = [self._slots[n].stop - self._slots[n].start for n in self._vectors]
         if self._scalars:
             self._splits.append(len(self._scalars))
         # empty, not zeros: memory is only touched as the ring fills (slots >= size are never
         # read), so a generous capacity costs nothing up front
-        self._data = torch.empty(self.capacity, start, dtype=_STORED, device=self.device)
+        self._data = torch.empty(self.capacity, width, dtype=_STORED, device=self.device)
 
     @property
     def fields(self) -> list[str]:
@@ -166,7 +166,6 @@ class TensorStorage:
             raise KeyError(f"the saved replay has no field {', '.join(unknown)}, and it has no default")
         data = state["data"]
         if not missing:
-            self._slots = {}
             self._allocate(saved)
             self._data[:data.shape[0]].copy_(data)
         else:  # today's layout: each saved field's columns moved to its slot, the new ones filled
