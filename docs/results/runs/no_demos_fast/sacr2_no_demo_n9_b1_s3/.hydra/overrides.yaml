@@ -1,0 +1,5 @@
+- variant=sacr2_no_demo_n9_b1
+- seed=3
+- +experiment=no_demos_fast
+- algo.compile=True
+- logger.rollout_every=2000
