@@ -1,0 +1,5 @@
+- variant=sacr2_star_b5_n9
+- seed=2
+- +experiment=horizon_control
+- algo.compile=True
+- logger.rollout_every=2000
