@@ -1,0 +1,5 @@
+- variant=sacr2_star_b5_n9
+- seed=3
+- +experiment=horizon_control
+- algo.compile=True
+- logger.rollout_every=2000
