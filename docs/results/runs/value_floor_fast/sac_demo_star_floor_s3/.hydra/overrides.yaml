@@ -1,0 +1,5 @@
+- variant=sac_demo_star_floor
+- seed=3
+- +experiment=value_floor_fast
+- algo.compile=True
+- logger.rollout_every=2000
