@@ -97,6 +97,15 @@ def test_bench_bad_override_is_one_line(tmp_path):
     assert proc.stderr.startswith("error:") and "no_such_key" in proc.stderr
 
 
+def test_bench_mechanism_named_like_a_builtin_row_is_one_line(tmp_path):
+    # a mechanism called "floor" used to overwrite the matmul floor's row without a word
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-m", "sacr2.bench", '+mechanisms.floor=["algo=sac_demo_star"]'],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("error: mechanisms.floor is invalid") and len(proc.stderr.splitlines()) == 1
+
+
 def test_interleaved_and_paper_run_arithmetic():
     calls = []
     res = interleaved({"a": lambda n: calls.append(("a", n)), "b": lambda n: calls.append(("b", n))}, 3, 2, warmup=1)

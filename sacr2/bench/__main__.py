@@ -147,6 +147,18 @@ def run(bench, compose) -> dict:
     return result
 
 
+# rows the bench itself fills; a mechanism of one of these names would silently replace it
+BUILTIN_ROWS = ("floor", "sacr2", "sacr2_compiled", "sb3")
+
+
+def check_mechanisms(names) -> None:
+    """Raise ValueError if a mechanism's row would collide with a built-in row or a compiled one."""
+    for name in names:
+        if name in BUILTIN_ROWS or str(name).endswith("_compiled"):
+            raise ValueError(f"mechanisms.{name} is invalid: {', '.join(BUILTIN_ROWS)} and names ending in "
+                             "_compiled are the bench's own rows; name the mechanism otherwise")
+
+
 def main(argv: list[str] | None = None) -> int:
     from hydra import compose, initialize_config_dir
 
@@ -156,6 +168,7 @@ def main(argv: list[str] | None = None) -> int:
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3", job_name="bench"):
         try:
             bench = compose("bench", overrides=overrides)
+            check_mechanisms(bench.mechanisms)
         except Exception as err:  # noqa: BLE001 - a bad override: one line, no traceback
             print(f"error: {err}", file=sys.stderr)
             return 2
