@@ -6,6 +6,7 @@ import json
 import os
 import sys
 import time
+from collections.abc import Iterable
 from datetime import datetime
 from pathlib import Path
 
@@ -151,7 +152,7 @@ def run(bench, compose) -> dict:
 BUILTIN_ROWS = ("floor", "sacr2", "sacr2_compiled", "sb3")
 
 
-def check_mechanisms(names) -> None:
+def check_mechanisms(names: Iterable[str]) -> None:
     """Raise ValueError if a mechanism's row would collide with a built-in row or a compiled one."""
     for name in names:
         if name in BUILTIN_ROWS or str(name).endswith("_compiled"):
