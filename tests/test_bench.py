@@ -89,19 +89,21 @@ def test_bench_ratio_is_the_ratio_of_the_rates(bench_json):
     assert _positive(bench_json["paper_run"]["sb3"]["total_s"])
 
 
-def test_bench_bad_override_is_one_line(tmp_path):
+def _bench_cli(tmp_path, *overrides: str) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, "-m", "sacr2.bench", "no_such_key=1"], cwd=tmp_path, env=env,
+    return subprocess.run([sys.executable, "-m", "sacr2.bench", *overrides], cwd=tmp_path, env=env,
                           capture_output=True, text=True, timeout=60)
+
+
+def test_bench_bad_override_is_one_line(tmp_path):
+    proc = _bench_cli(tmp_path, "no_such_key=1")
     assert proc.returncode == 2
     assert proc.stderr.startswith("error:") and "no_such_key" in proc.stderr
 
 
 def test_bench_mechanism_named_like_a_builtin_row_is_one_line(tmp_path):
     # a mechanism called "floor" used to overwrite the matmul floor's row without a word
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, "-m", "sacr2.bench", '+mechanisms.floor=["algo=sac_demo_star"]'],
-                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    proc = _bench_cli(tmp_path, '+mechanisms.floor=["algo=sac_demo_star"]')
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: mechanisms.floor is invalid") and len(proc.stderr.splitlines()) == 1
 

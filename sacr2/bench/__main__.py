@@ -6,7 +6,6 @@ import json
 import os
 import sys
 import time
-from collections.abc import Iterable
 from datetime import datetime
 from pathlib import Path
 
@@ -148,22 +147,11 @@ def run(bench, compose) -> dict:
     return result
 
 
-# rows the bench itself fills; a mechanism of one of these names would silently replace it
-BUILTIN_ROWS = ("floor", "sacr2", "sacr2_compiled", "sb3")
-
-
-def check_mechanisms(names: Iterable[str]) -> None:
-    """Raise ValueError if a mechanism's row would collide with a built-in row or a compiled one."""
-    for name in names:
-        if name in BUILTIN_ROWS or str(name).endswith("_compiled"):
-            raise ValueError(f"mechanisms.{name} is invalid: {', '.join(BUILTIN_ROWS)} and names ending in "
-                             "_compiled are the bench's own rows; name the mechanism otherwise")
-
-
 def main(argv: list[str] | None = None) -> int:
     from hydra import compose, initialize_config_dir
 
     from sacr2.bench.report import table
+    from sacr2.bench.updates import check_mechanisms
 
     overrides = list(sys.argv[1:] if argv is None else argv)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3", job_name="bench"):

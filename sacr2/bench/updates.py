@@ -7,7 +7,7 @@ Each ``*_runner`` returns ``run(n)``, which performs n updates.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import torch
@@ -246,6 +246,20 @@ def floor_runner(shape: Shape, seed: int = 0) -> Runner:
     return run
 
 
+# the rows build_runners fills itself; a mechanism of one of these names, or of one ending in
+# COMPILED, would silently replace one of them
+BUILTIN_ROWS = ("floor", "sacr2", "sacr2_compiled", "sb3")
+COMPILED = "_compiled"
+
+
+def check_mechanisms(names: Iterable[str]) -> None:
+    """Raise ValueError if a mechanism's row would collide with a built-in row or a compiled one."""
+    for name in names:
+        if name in BUILTIN_ROWS or str(name).endswith(COMPILED):
+            raise ValueError(f"mechanisms.{name} is invalid: {', '.join(BUILTIN_ROWS)} and names ending in "
+                             f"{COMPILED} are the bench's own rows; name the mechanism otherwise")
+
+
 def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str]],
                   compose: Callable[[list[str]], object], total_updates: int, sb3: bool,
                   notes: list[str], compiled: bool = True,
@@ -282,7 +296,7 @@ def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str
     todo = [(name, False) for name in mechanisms]
     todo += [(name, True) for name in compiled_mechanisms if compiled and name in mechanisms]
     for name, compile_ in todo:
-        row = f"{name}_compiled" if compile_ else name
+        row = f"{name}{COMPILED}" if compile_ else name
         overrides = list(mechanisms[name])
         try:
             algo = [] if any(o.startswith("algo=") for o in overrides) else ["algo=sac"]
