@@ -270,6 +270,32 @@ def test_horizon_figure_tells_the_demo_sets_and_bonuses_apart(tmp_path):
     assert res.png.read_bytes()[:8] == PNG_MAGIC and "final success length" in res.markdown
 
 
+def test_ablation_fast_figure_draws_only_the_fast_demos_runs(tmp_path):
+    runs = {
+        "sac_demo": ["algo=sac_demo"], "sacr2": ["algo=sacr2"],  # default demos: not in this figure
+        "sac_demo_fast": ["algo=sac_demo", "demo=planner_fast"],
+        "nstep_fast": ["algo=sac_demo", "algo.nstep.enabled=true", "demo=planner_fast"],
+        "bc_fast": ["algo=sac_demo", "algo.bc.enabled=true", "demo=planner_fast"],
+        "star_fast": ["algo=sac_demo_star", "demo=planner_fast"],
+        "sacr2_fast": ["algo=sacr2", "demo=planner_fast"],
+        "r2star_fast": ["algo=sacr2_star", "demo=planner_fast"],  # SACR2*: not fig. 2's SACR2
+    }
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["ablation_fast"]
+    picked = lambda i: {n: v.runs[0].path.name for n, v in paper.select(variants, fig.panels[i])}  # noqa: E731
+    losses = {"SAC+Demo": "sac_demo_fast", "SAC+Demo +L_n": "nstep_fast", "SAC+Demo +L_BC": "bc_fast",
+              "SAC+Demo +L_n +L_BC": "star_fast"}
+    assert picked(0) == picked(1) == losses
+    assert picked(2) == picked(3) == {"SAC+Demo": "sac_demo_fast", "SACR2": "sacr2_fast"}
+    assert [p.kind for p in fig.panels] == ["success", "length"] * 2
+    # fig. 2 itself, from the default demos' folders alone, draws the same panels as before
+    default = variants_of(tmp_path / "sac_demo") + variants_of(tmp_path / "sacr2")
+    assert {n: v.runs[0].path.name for n, v in paper.select(default, paper.FIGURES["ablation"].panels[5])} == \
+        {"SAC+Demo": "sac_demo", "SACR2": "sacr2"}
+
+
 # --- CLI -----------------------------------------------------------------------------------
 
 def test_cli_writes_png_and_tables(abc, tmp_path, capsys):
@@ -380,7 +406,7 @@ def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
         figures_main(args + ["--figure", "fig2"])
     assert e.value.code == 2
     err = capsys.readouterr().err
-    assert "--figure 'fig2' is not a figure; one of: ablation, sota, nodemo, ablation_star, horizon" in err
+    assert "--figure 'fig2' is not a figure; one of: ablation, sota, nodemo, ablation_star, horizon, ablation_fast" in err
 
 
 def bad(tmp_path, name, text):

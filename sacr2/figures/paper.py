@@ -48,6 +48,8 @@ SAC_DEMO = {"demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": 
 SAC_DEMO_STAR = {**SAC_DEMO, "algo.nstep.enabled": True, "algo.bc.enabled": True}
 SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
+# demo=planner_fast: the SACR2 horizon study's demos timed like the agent (docs/horizon.md)
+FAST_DEMOS = {"demo.planner.goal_depth": _positive}
 NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off}
 
@@ -111,17 +113,29 @@ def _horizon_panels() -> list[Panel]:
     return panels + [Panel("Success, no demos", members), Panel("Success length, no demos", members, "length")]
 
 
+def _losses_and_sacr2(demos: dict) -> list[Panel]:
+    """Paper fig. 2's bottom row, on the demos that ``demos`` selects."""
+    base, sacr2 = {**SAC_DEMO, **demos}, {**SACR2, **demos, "algo.rewards.bonus": "auto"}
+    return [
+        Panel("Loss functions", (Member("SAC+Demo", base),
+                                 Member("SAC+Demo +L_n", {**base, "algo.nstep.enabled": True}),
+                                 Member("SAC+Demo +L_BC", {**base, "algo.bc.enabled": True}),
+                                 Member("SAC+Demo +L_n +L_BC", {**SAC_DEMO_STAR, **demos}))),
+        Panel("SACR2", (Member("SAC+Demo", base),
+                        Member("SACR2", {**sacr2, "algo.rewards.relabel": True}),
+                        Member("SACR2 no relabel", {**sacr2, "algo.rewards.relabel": False}))),
+    ]
+
+
+def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
+    """Each panel twice: its success rate, then the length of its successes (where SACR2 dawdles)."""
+    return [q for p in panels for q in (Panel(f"{p.title}, {where}", p.members),
+                                        Panel(f"Success length, {p.title.lower()}", p.members, "length"))]
+
+
 FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
-    PaperFigure("ablation", "Ablations on SAC+Demo (paper fig. 2)", tuple(_ablations(SAC_DEMO, "", (10000, 800)) + [
-        Panel("Loss functions", (Member("SAC+Demo", SAC_DEMO),
-                                 Member("SAC+Demo +L_n", {**SAC_DEMO, "algo.nstep.enabled": True}),
-                                 Member("SAC+Demo +L_BC", {**SAC_DEMO, "algo.bc.enabled": True}),
-                                 Member("SAC+Demo +L_n +L_BC", SAC_DEMO_STAR))),
-        Panel("SACR2", (Member("SAC+Demo", SAC_DEMO),
-                        Member("SACR2", {**SACR2, "algo.rewards.bonus": "auto", "algo.rewards.relabel": True}),
-                        Member("SACR2 no relabel", {**SACR2, "algo.rewards.bonus": "auto",
-                                                    "algo.rewards.relabel": False}))),
-    ])),
+    PaperFigure("ablation", "Ablations on SAC+Demo (paper fig. 2)",
+                tuple(_ablations(SAC_DEMO, "", (10000, 800)) + _losses_and_sacr2({}))),
     PaperFigure("sota", "SAC+Demo* vs SACR2* (paper fig. 3)", (
         Panel("Best configurations", (Member("SAC+Demo*", SAC_DEMO_STAR), Member("SACR2*", SACR2_STAR))),)),
     PaperFigure("nodemo", "Learning without demonstrations: SAC vs SACR2 (paper fig. 4)", (
@@ -129,9 +143,11 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                                     Member("SACR2", {**NO_DEMO, "algo.rewards.scheme": "sacr2"}))),)),
     PaperFigure("ablation_star", "Ablations on SAC+Demo* (paper appendix, fig. 5)",
                 tuple(_ablations(SAC_DEMO_STAR, "*", (20000, 2000)))),
-    # Not a paper figure: the SACR2 horizon study (docs/horizon.md).
+    # Not paper figures: the SACR2 horizon study (docs/horizon.md).
     PaperFigure("horizon", "SACR2's bonus and horizon against the demos' speed (docs/horizon.md)",
                 tuple(_horizon_panels())),
+    PaperFigure("ablation_fast", "Loss functions and SACR2 on demos timed like the agent (paper fig. 2; "
+                "docs/horizon.md)", tuple(_with_lengths(_losses_and_sacr2(FAST_DEMOS), "demos timed like the agent"))),
 ]}
 
 # What --paper draws: the paper's own figures (--figure NAME draws any of FIGURES).
