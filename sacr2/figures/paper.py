@@ -130,7 +130,7 @@ def _losses_and_sacr2(demos: dict) -> list[Panel]:
 def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
     """Each panel twice: its success rate, then the length of its successes (where SACR2 dawdles)."""
     return [q for p in panels for q in (Panel(f"{p.title}, {where}", p.members),
-                                        Panel(f"Success length, {p.title.lower()}", p.members, "length"))]
+                                        Panel(f"Success length, {p.title}", p.members, "length"))]
 
 
 FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
