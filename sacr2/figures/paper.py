@@ -50,6 +50,7 @@ SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
 # demo=planner_fast: the SACR2 horizon study's demos timed like the agent (docs/horizon.md)
 FAST_DEMOS = {"demo.planner.goal_depth": _positive}
+DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner has no goal_depth
 NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off}
 
@@ -92,11 +93,10 @@ def _horizon_panels() -> list[Panel]:
     """Each demo set's SAC+Demo* and SACR2* bonuses: success rate, then the length of the successes."""
     panels = []
     # the fast demos' members say so in their names, so that the summary table's rows tell them apart
-    for demos, depth, tag in (("default demos (mean 12.6 steps)", lambda v: v is None, ""),
-                              ("demos timed like the agent (mean 8.6 steps)", _positive, ", fast demos")):
-        star = {**SAC_DEMO_STAR, "demo.planner.goal_depth": depth}
-        r2 = {**SACR2_STAR, "demo.planner.goal_depth": depth, "algo.rewards.relabel": True,
-              "algo.rewards.horizon": "auto"}
+    for demos, which, tag in (("default demos (mean 12.6 steps)", DEFAULT_DEMOS, ""),
+                              ("demos timed like the agent (mean 8.6 steps)", FAST_DEMOS, ", fast demos")):
+        star = {**SAC_DEMO_STAR, **which}
+        r2 = {**SACR2_STAR, **which, "algo.rewards.relabel": True, "algo.rewards.horizon": "auto"}
         members = (Member(f"SAC+Demo*{tag}", star),
                    *(Member(f"SACR2*, b = {b:g}{tag}", {**r2, "algo.rewards.bonus": b, "demo.count": 1000})
                      for b in (1.0, 5.0, 10.0)),
