@@ -228,13 +228,41 @@ def test_paper_figures_select_variants_by_config(tmp_path):
     assert names("ablation", 5) == ["SAC+Demo", "SACR2"]
     # a preset and its spelled-out overrides are one variant (the preset's name is a label), and
     # of one seed one run
-    assert names("sota") == ["SAC+Demo*", "SACR2* (default)", "SACR2* (b=10)"]
+    assert names("sota") == ["SAC+Demo*", "SACR2*, b = 10", "SACR2*, b = R/(N-1)"]
     assert [len(v) for _, v in paper.select(variants, paper.FIGURES["sota"].panels[0])] == [1, 1, 1]
     assert names("nodemo") == ["SAC", "SACR2"]
     assert names("ablation_star", 0) == ["SAC+Demo*"]
     notes = []
     assert paper.make_figure(variants_of(tmp_path / "sac"), "sota", tmp_path / "out", note=notes.append) is None
     assert "no runs for sota" in notes[0]
+
+
+def test_paper_figures_leave_out_the_horizon_studys_runs(tmp_path):
+    """Drawn from every record (the notebook's default), figs. 2-5 keep to the paper's setting:
+    the default demos, N their mean length, N = 13 without demos, and fig. 3's bonuses."""
+    runs = {
+        "sac_demo": ["algo=sac_demo"], "sacr2": ["algo=sacr2"], "star": ["algo=sac_demo_star"],
+        "b5": ["algo=sacr2_star", "algo.rewards.bonus=5"],
+        "b10_nr": ["algo=sacr2_star", "algo.rewards.bonus=10", "algo.rewards.relabel=false"],
+        "r2_nodemo": ["algo=sacr2", "demo=none"],
+        # the horizon study's: other demos, another N, a bonus fig. 3 does not draw
+        "sac_demo_fast": ["algo=sac_demo", "demo=planner_fast"], "sacr2_fast": ["algo=sacr2", "demo=planner_fast"],
+        "star_fast": ["algo=sac_demo_star", "demo=planner_fast"],
+        "b5_fast": ["algo=sacr2_star", "algo.rewards.bonus=5", "demo=planner_fast"],
+        "b5_n9": ["algo=sacr2_star", "algo.rewards.bonus=5", "algo.rewards.horizon=9"],
+        "b1": ["algo=sacr2_star", "algo.rewards.bonus=1"],
+        "nodemo_n9": ["algo=sacr2", "demo=none", "algo.rewards.horizon_no_demo=9"],
+    }
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A)
+    variants = variants_of(tmp_path)
+    picked = lambda fig, i=0: {n: v.runs[0].path.name  # noqa: E731
+                               for n, v in paper.select(variants, paper.FIGURES[fig].panels[i])}
+    assert picked("ablation", 5) == {"SAC+Demo": "sac_demo", "SACR2": "sacr2"}
+    assert picked("ablation", 4) == {"SAC+Demo": "sac_demo", "SAC+Demo +L_n +L_BC": "star"}
+    assert picked("sota") == {"SAC+Demo*": "star", "SACR2*, b = 5": "b5", "SACR2*, b = 10, no relabel": "b10_nr"}
+    assert picked("nodemo") == {"SACR2": "r2_nodemo"}
+    assert picked("ablation_star", 0) == {"SAC+Demo*": "star"}
 
 
 def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):

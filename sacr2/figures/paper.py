@@ -51,8 +51,12 @@ SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
 # demo=planner_fast: the SACR2 horizon study's demos timed like the agent (docs/horizon.md)
 FAST_DEMOS = {"demo.planner.goal_depth": _positive}
 DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner has no goal_depth
+# The paper's own figures draw the default demos with N their mean length (paper sec. 4), so that
+# drawn from every record (the notebook's default) they leave out the horizon study's runs.
+PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
 NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off}
+PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": 13}  # conf/algo/sac.yaml's N without demos
 
 
 @dataclass(frozen=True)
@@ -127,6 +131,16 @@ def _losses_and_sacr2(demos: dict) -> list[Panel]:
     ]
 
 
+def _sacr2_stars() -> list[Member]:
+    """Fig. 3's SACR2*: b = 5 and 10 with and without relabelling, and the preset's b = R/(N-1)
+    (paper sec. 4), on the paper's demos."""
+    r2 = {**SACR2_STAR, **PAPER_DEMOS}
+    return [Member(f"SACR2*, b = {b:g}{'' if relabel else ', no relabel'}",
+                   {**r2, "algo.rewards.bonus": b, "algo.rewards.relabel": relabel})
+            for relabel in (True, False) for b in (5.0, 10.0)] + \
+        [Member("SACR2*, b = R/(N-1)", {**r2, "algo.rewards.bonus": "auto", "algo.rewards.relabel": True})]
+
+
 def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
     """Each panel twice: its success rate, then the length of its successes (where SACR2 dawdles)."""
     return [q for p in panels for q in (Panel(f"{p.title}, {where}", p.members),
@@ -135,14 +149,15 @@ def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
 
 FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     PaperFigure("ablation", "Ablations on SAC+Demo (paper fig. 2)",
-                tuple(_ablations(SAC_DEMO, "", (10000, 800)) + _losses_and_sacr2({}))),
+                tuple(_ablations({**SAC_DEMO, **PAPER_DEMOS}, "", (10000, 800)) + _losses_and_sacr2(PAPER_DEMOS))),
     PaperFigure("sota", "SAC+Demo* vs SACR2* (paper fig. 3)", (
-        Panel("Best configurations", (Member("SAC+Demo*", SAC_DEMO_STAR), Member("SACR2*", SACR2_STAR))),)),
+        Panel("Best configurations", (Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS}), *_sacr2_stars())),)),
     PaperFigure("nodemo", "Learning without demonstrations: SAC vs SACR2 (paper fig. 4)", (
         Panel("No demonstrations", (Member("SAC", {**NO_DEMO, "algo.rewards.scheme": "env"}),
-                                    Member("SACR2", {**NO_DEMO, "algo.rewards.scheme": "sacr2"}))),)),
+                                    Member("SACR2", {**PAPER_NO_DEMO, "algo.rewards.scheme": "sacr2",
+                                                     "algo.rewards.bonus": "auto"}))),)),
     PaperFigure("ablation_star", "Ablations on SAC+Demo* (paper appendix, fig. 5)",
-                tuple(_ablations(SAC_DEMO_STAR, "*", (20000, 2000)))),
+                tuple(_ablations({**SAC_DEMO_STAR, **PAPER_DEMOS}, "*", (20000, 2000)))),
     # Not paper figures: the SACR2 horizon study (docs/horizon.md).
     PaperFigure("horizon", "SACR2's bonus and horizon against the demos' speed (docs/horizon.md)",
                 tuple(_horizon_panels())),
