@@ -1,0 +1,5 @@
+- variant=sac_demo_bc
+- seed=2
+- +experiment=ablation_fast
+- algo.compile=True
+- logger.rollout_every=2000
