@@ -1,0 +1,5 @@
+- variant=sac_demo_bc
+- seed=3
+- +experiment=ablation_fast
+- algo.compile=True
+- logger.rollout_every=2000
