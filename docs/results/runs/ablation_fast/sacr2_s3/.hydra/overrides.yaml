@@ -1,0 +1,5 @@
+- variant=sacr2
+- seed=3
+- +experiment=ablation_fast
+- algo.compile=True
+- logger.rollout_every=2000
