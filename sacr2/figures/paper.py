@@ -56,7 +56,8 @@ DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner
 PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
 NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off}
-PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": 13}  # conf/algo/sac.yaml's N without demos
+NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
+PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": NO_DEMO_N}
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,7 @@ def _horizon_panels() -> list[Panel]:
         panels += [Panel(f"Success, {demos}", members), Panel(f"Success length, {demos}", members, "length")]
     r2 = {**NO_DEMO, "algo.rewards.scheme": "sacr2", "algo.rewards.relabel": True}
     members = (Member("SAC", {**NO_DEMO, "algo.rewards.scheme": "env"}),
-               Member("SACR2, N = 13, b = R/(N-1)", {**r2, "algo.rewards.horizon_no_demo": 13, "algo.rewards.bonus": "auto"}),
+               Member(f"SACR2, N = {NO_DEMO_N}, b = R/(N-1)", {**r2, **PAPER_NO_DEMO, "algo.rewards.bonus": "auto"}),
                Member("SACR2, N = 9, b = R/(N-1)", {**r2, "algo.rewards.horizon_no_demo": 9, "algo.rewards.bonus": "auto"}),
                Member("SACR2, N = 9, b = 1", {**r2, "algo.rewards.horizon_no_demo": 9, "algo.rewards.bonus": 1.0}))
     return panels + [Panel("Success, no demos", members), Panel("Success length, no demos", members, "length")]
@@ -131,14 +132,9 @@ def _losses_and_sacr2(demos: dict) -> list[Panel]:
     ]
 
 
-def _sacr2_stars() -> list[Member]:
-    """Fig. 3's SACR2*: b = 5 and 10 with and without relabelling, and the preset's b = R/(N-1)
-    (paper sec. 4), on the paper's demos."""
-    r2 = {**SACR2_STAR, **PAPER_DEMOS}
-    return [Member(f"SACR2*, b = {b:g}{'' if relabel else ', no relabel'}",
-                   {**r2, "algo.rewards.bonus": b, "algo.rewards.relabel": relabel})
-            for relabel in (True, False) for b in (5.0, 10.0)] + \
-        [Member("SACR2*, b = R/(N-1)", {**r2, "algo.rewards.bonus": "auto", "algo.rewards.relabel": True})]
+def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
+    """SACR2* on the paper's demos, with bonus b (``"auto"``: R/(N-1), paper sec. 4)."""
+    return Member(name, {**SACR2_STAR, **PAPER_DEMOS, "algo.rewards.bonus": bonus, "algo.rewards.relabel": relabel})
 
 
 def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
@@ -151,7 +147,11 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     PaperFigure("ablation", "Ablations on SAC+Demo (paper fig. 2)",
                 tuple(_ablations({**SAC_DEMO, **PAPER_DEMOS}, "", (10000, 800)) + _losses_and_sacr2(PAPER_DEMOS))),
     PaperFigure("sota", "SAC+Demo* vs SACR2* (paper fig. 3)", (
-        Panel("Best configurations", (Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS}), *_sacr2_stars())),)),
+        Panel("Best configurations", (Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS}),
+                                       _sacr2_star("SACR2*, b = 5", 5.0), _sacr2_star("SACR2*, b = 10", 10.0),
+                                       _sacr2_star("SACR2*, b = 5, no relabel", 5.0, relabel=False),
+                                       _sacr2_star("SACR2*, b = 10, no relabel", 10.0, relabel=False),
+                                       _sacr2_star("SACR2*, b = R/(N-1)", "auto"))),)),
     PaperFigure("nodemo", "Learning without demonstrations: SAC vs SACR2 (paper fig. 4)", (
         Panel("No demonstrations", (Member("SAC", {**NO_DEMO, "algo.rewards.scheme": "env"}),
                                     Member("SACR2", {**PAPER_NO_DEMO, "algo.rewards.scheme": "sacr2",
