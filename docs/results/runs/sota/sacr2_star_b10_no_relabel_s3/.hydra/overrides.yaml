@@ -1,0 +1,5 @@
+- variant=sacr2_star_b10_no_relabel
+- seed=3
+- +experiment=sota
+- algo.compile=True
+- logger.rollout_every=2000
