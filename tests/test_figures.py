@@ -136,6 +136,24 @@ def test_steps_to_threshold_solved_and_final_success(abc):
     assert "| sac | 3 | 2/3 | 400 ± 200 (2/3) | 0.250 ± 0.250 | 83.3 ± 16.7 |" in md
 
 
+def test_stability_after_solving(abc):
+    (v,) = variants_of(abc)
+    a, b, c = v.runs
+    # A's full windows of 4: 0.5, 0.75, 1, 1, 0.75 -> first at 90% the third; after it 1, 1, 0.75
+    assert F.after_solving(a, 4, 0.9) == (0.75, pytest.approx(1 / 3))
+    # B's: 1, 0.75, 0.5, 0.25, 0 -> solved at once, then slides to 0: 4 of 5 windows below 90%
+    assert F.after_solving(b, 4, 0.9) == (0.0, pytest.approx(4 / 5))
+    assert F.after_solving(c, 4, 0.9) is None
+    assert F.after_solving(a, 4, 0.75) == (0.75, 0.0)  # from 0.75 on, never below it
+
+    t = F.summary_table([v], window=4, threshold=0.9).iloc[0]    # over the solved seeds A and B
+    assert t.low_after_90_mean == pytest.approx(0.375) and t.low_after_90_se == pytest.approx(0.375)
+    assert t.below_after_90_mean == pytest.approx(17 / 30) and t.below_after_90_se == pytest.approx(7 / 30)
+    md = F.summary_markdown(F.summary_table([v], 4, 0.9), 4, 0.9)
+    # (0.375 is exact; its s.e., 0.75 / sqrt(2) / sqrt(2), rounds just under)
+    assert "| 83.3 ± 16.7 | — | 0.38 ± 0.37 | 0.57 ± 0.23 |" in md
+
+
 def test_a_lucky_first_episode_is_not_solved(tmp_path):
     run = F.load_run(write_run(tmp_path / "r", ["algo=sac", "seed=0"], [1, 0, 0, 0, 0, 0]))
     assert F.rolling_success(run.success, 4)[0] == 1.0   # the curve starts at 1 ...

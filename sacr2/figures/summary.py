@@ -13,6 +13,10 @@ Definitions (per seed, then over the seeds of a variant):
   lengths: how fast the learnt policy succeeds, which a reward bonus per step can trade away.
 * **final success length**: the median length of the successes among those episodes
   (:mod:`.lengths`), mean ± s.e. over seeds: the episode length without the failures' 100s.
+* **after solving** (how stable a solved seed stays): from the first full window at the threshold
+  on, the lowest window rate, and the share of those episodes whose window rate is below the
+  threshold; mean ± s.e. over the solved seeds. A collapse shows in the first, a policy that
+  keeps slipping under the threshold in the second.
 * **AUC**: the area under the seed's rolling-success curve (as plotted) from 0 to a horizon,
   divided by the horizon: 1 = succeeding from the first step, 0 = never. The horizon is the same
   for all variants compared (the shortest run's last step), so the numbers are comparable.
@@ -34,10 +38,26 @@ from .runs import Run, Variant
 TOL = 1e-9
 
 
+def _first_full_window_at(rate: np.ndarray, threshold: float) -> int | None:
+    hit = np.flatnonzero(np.nan_to_num(rate, nan=-1.0) >= threshold - TOL)
+    return int(hit[0]) if len(hit) else None
+
+
 def steps_to_threshold(run: Run, window: int = 100, threshold: float = 0.9) -> float | None:
     rate = rolling_success(run.success, window, min_periods=window)
-    hit = np.flatnonzero(np.nan_to_num(rate, nan=-1.0) >= threshold - TOL)
-    return float(run.env_step[hit[0]]) if len(hit) else None
+    first = _first_full_window_at(rate, threshold)
+    return None if first is None else float(run.env_step[first])
+
+
+def after_solving(run: Run, window: int = 100, threshold: float = 0.9) -> tuple[float, float] | None:
+    """(lowest window rate, share of episodes below ``threshold``) from the first full window at
+    ``threshold`` on; None for a seed that never reaches it."""
+    rate = rolling_success(run.success, window, min_periods=window)
+    first = _first_full_window_at(rate, threshold)
+    if first is None:
+        return None
+    after = rate[first:]
+    return float(after.min()), float(np.mean(after < threshold - TOL))
 
 
 def final_success(run: Run, window: int = 100) -> float:
@@ -79,6 +99,10 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
         f_mean, f_se = mean_se(finals)
         l_mean, l_se = mean_se([final_length(r, window) for r in v.runs])    # NaN if any run lacks lengths
         sl_mean, sl_se = mean_se([final_success_length(r, window) for r in v.runs])
+        after = [a for a in (after_solving(r, window, threshold) for r in v.runs) if a is not None]
+        nan2 = (float("nan"), float("nan"))
+        low_mean, low_se = mean_se([a[0] for a in after]) if after else nan2
+        below_mean, below_se = mean_se([a[1] for a in after]) if after else nan2
         rows.append({
             "variant": v.label,
             "n_seeds": len(v.runs),
@@ -91,6 +115,10 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
             "final_length_se": float(l_se),
             "final_success_length_mean": float(sl_mean),
             "final_success_length_se": float(sl_se),
+            f"low_after_{pct}_mean": float(low_mean),
+            f"low_after_{pct}_se": float(low_se),
+            f"below_after_{pct}_mean": float(below_mean),
+            f"below_after_{pct}_se": float(below_se),
             "last_env_step_min": min(r.last_step for r in v.runs),
             "last_env_step_max": max(r.last_step for r in v.runs),
             "seeds": " ".join(str(s) for s in v.seeds),
@@ -114,8 +142,8 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
     lines = [f"## {title}", ""] if title else []
     lines += [
         f"| variant | seeds | solved | env steps to {pct}% | final success | final episode length "
-        "| final success length |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+        f"| final success length | lowest after {pct}% | episodes below {pct}% after |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for _, r in table.iterrows():
         steps = _pm(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
@@ -123,15 +151,19 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
         final = _pm(r["final_success_mean"], r["final_success_se"], ".3f")
         length = _pm(r["final_length_mean"], r["final_length_se"], ".1f")
         slength = _pm(r["final_success_length_mean"], r["final_success_length_se"], ".1f")
+        low = _pm(r[f"low_after_{pct}_mean"], r[f"low_after_{pct}_se"], ".2f")
+        below = _pm(r[f"below_after_{pct}_mean"], r[f"below_after_{pct}_se"], ".2f")
         lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} "
-                     f"| {length} | {slength} |")
+                     f"| {length} | {slength} | {low} | {below} |")
     lines += [
         "",
         f"Success rate over a rolling window of {window} episodes. *Solved*: the rate over a full window "
         f"reached {pct}%. *Env steps to {pct}%*: mean ± s.e. over the seeds that reached it (how many in "
         f"brackets). *Final success*: mean of the last {window} episodes, mean ± s.e. over seeds; "
         f"*final episode length*: their mean length in env steps, likewise; *final success length*: the "
-        f"median length of the successful ones among them, likewise.",
+        f"median length of the successful ones among them, likewise. *Lowest after {pct}%*, *episodes "
+        f"below {pct}% after*: from a seed's first full window at {pct}% on, its lowest rate and the share "
+        f"of its episodes under {pct}%, mean ± s.e. over the seeds that reached it.",
         "",
     ]
     return "\n".join(lines)
