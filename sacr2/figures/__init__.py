@@ -14,12 +14,13 @@ from .archive import archive_runs
 from .curves import Curve, common_grid, mean_se, plot_panels, rolling_success, run_curve, seed_matrix, variant_curve
 from .runs import (FiguresError, Run, Variant, common_overrides, find_run_dirs, group_runs, label_variants, load_run,
                    load_runs, matches)
-from .summary import (after_solving, aggregate_table, auc, final_length, final_success, iqm, iqm_ci, steps_to_threshold,
-                      summary_markdown, summary_table, write_tables)
+from .summary import (after_solving, aggregate_table, auc, final_length, final_success, iqm, iqm_ci,
+                      steps_to_threshold, summary_markdown, summary_table, write_tables)
 
 __all__ = [
-    "Curve", "FiguresError", "Run", "Variant", "after_solving", "aggregate_table", "archive_runs", "auc", "common_grid", "common_overrides",
-    "final_length", "final_success", "find_run_dirs", "group_runs", "iqm", "iqm_ci", "label_variants", "load_run",
-    "load_runs", "matches", "mean_se", "plot_panels", "rolling_success", "run_curve", "seed_matrix",
-    "steps_to_threshold", "summary_markdown", "summary_table", "variant_curve", "write_tables",
+    "Curve", "FiguresError", "Run", "Variant", "after_solving", "aggregate_table", "archive_runs", "auc",
+    "common_grid", "common_overrides", "final_length", "final_success", "find_run_dirs", "group_runs", "iqm",
+    "iqm_ci", "label_variants", "load_run", "load_runs", "matches", "mean_se", "plot_panels", "rolling_success",
+    "run_curve", "seed_matrix", "steps_to_threshold", "summary_markdown", "summary_table", "variant_curve",
+    "write_tables",
 ]
