@@ -38,22 +38,22 @@ from .runs import Run, Variant
 TOL = 1e-9
 
 
-def _first_full_window_at(rate: np.ndarray, threshold: float) -> int | None:
+def _window_rate_and_first(run: Run, window: int, threshold: float) -> tuple[np.ndarray, int | None]:
+    """The rate over full windows, and the episode index of the first at ``threshold`` (None: never)."""
+    rate = rolling_success(run.success, window, min_periods=window)
     hit = np.flatnonzero(np.nan_to_num(rate, nan=-1.0) >= threshold - TOL)
-    return int(hit[0]) if len(hit) else None
+    return rate, (int(hit[0]) if len(hit) else None)
 
 
 def steps_to_threshold(run: Run, window: int = 100, threshold: float = 0.9) -> float | None:
-    rate = rolling_success(run.success, window, min_periods=window)
-    first = _first_full_window_at(rate, threshold)
+    _, first = _window_rate_and_first(run, window, threshold)
     return None if first is None else float(run.env_step[first])
 
 
 def after_solving(run: Run, window: int = 100, threshold: float = 0.9) -> tuple[float, float] | None:
     """(lowest window rate, share of episodes below ``threshold``) from the first full window at
     ``threshold`` on; None for a seed that never reaches it."""
-    rate = rolling_success(run.success, window, min_periods=window)
-    first = _first_full_window_at(rate, threshold)
+    rate, first = _window_rate_and_first(run, window, threshold)
     if first is None:
         return None
     after = rate[first:]
