@@ -1,0 +1,5 @@
+- variant=sacr2_no_relabel
+- seed=2
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
