@@ -7,6 +7,7 @@ a Rerun blueprint to compare runs.
     python -m sacr2.figures multirun --paper          # every paper figure whose runs exist
     python -m sacr2.figures multirun/sota --archive docs/results/runs/sota   # + result records to commit
     python -m sacr2.figures.compare RUN_DIRS...       # the rerun command comparing the runs
+    python -m sacr2.figures.headline --write          # the README's headline table from the committed tables
 
 Needs the ``figures`` extra (matplotlib, pandas, rliable).
 """
