@@ -75,6 +75,7 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "algo.rewards.horizon_no_demo": (lambda v: _int(v) and v >= 2, "an integer >= 2"),
     "algo.reset_to_demo": UNIT,
     "algo.value_floor": BOOL,
+    "algo.value_ceiling": (lambda v: v is None or _number(v), "null or a number"),
     "algo.compile": (lambda v: v in (True, False, "auto"), "true, false or auto"),
     "buffer.kind": one_of("one", "two"),
     "buffer.capacity": POSITIVE_INT,

@@ -56,6 +56,7 @@ def agent_config(algo: DictConfig, actor_term: bool, updates: int = 0) -> SACCon
         bc=algo.bc.enabled, bc_weight=algo.bc.weight, q_filter=algo.bc.q_filter,
         actor_term=actor_term, compile=choose_compile(algo.compile, updates)[0],
         value_floor=algo.get("value_floor", False),  # absent from configs saved before it existed
+        value_ceiling=None if algo.get("value_ceiling") is None else float(algo.value_ceiling),  # likewise
     )
 
 

@@ -18,10 +18,11 @@ PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
 HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast",  # docs/horizon.md
                  "value_floor", "value_floor_fast"}
 SECOND_TASK = {"pick"}
+INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS
 
 
 def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
@@ -106,6 +107,18 @@ def test_the_value_floor_extension_is_sac_demo_star_with_the_floor_on_both_demo_
         a, b = OmegaConf.to_container(run.algo), OmegaConf.to_container(star.algo)
         a["value_floor"] = b["value_floor"] = None
         assert a == b and run.algo.rewards.scheme == "env"  # no bonus: the rewards stay the task's
+
+
+def test_the_ceiling_intervention_is_fig_2s_sac_demo_with_targets_capped_at_the_success_reward():
+    run = _compose("+experiment=pretrain_ceiling", "variant=sac_demo_ceiling")
+    ref = _compose("+experiment=ablation", "variant=sac_demo")
+    assert run.algo.value_ceiling == run.task.success_reward == 100 and ref.algo.value_ceiling is None
+    assert run.algo.pretrain_updates == 3000    # pre-training kept: the cap is the only change
+    a, b = OmegaConf.to_container(run.algo), OmegaConf.to_container(ref.algo)
+    a["value_ceiling"] = b["value_ceiling"] = None
+    assert a == b and OmegaConf.to_container(run.demo) == OmegaConf.to_container(ref.demo)
+    assert run.buffer == ref.buffer
+    assert run.hydra.sweep.dir == "multirun/pretrain_ceiling"
 
 
 def test_smoke_budget_shrinks_a_variants_demo_set():

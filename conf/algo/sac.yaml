@@ -36,6 +36,8 @@ algo:
   reset_to_demo: 0.0        # fraction of episodes started from a demo state (SACBC); paper: 0.1
   value_floor: false        # Q targets >= the return observed after a success (MCAC, Wilcox et al.
                             # 2022; an extension, not in the paper: docs/horizon.md)
+  value_ceiling: null       # Q targets <= this, the largest return the task pays; an intervention,
+                            # not in the paper: docs/results.md, fig. 2 (variant sac_demo_ceiling)
   compile: auto             # the update as one torch.compile graph (~40% faster on CPU; compiles first);
                             # auto: on for runs of >= 10000 updates with a C++ compiler (sacr2/agent/compile_choice.py)
 

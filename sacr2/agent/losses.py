@@ -25,6 +25,13 @@ def value_floor(target: Tensor, mc_return: Tensor) -> Tensor:
     return torch.maximum(target, mc_return)
 
 
+def value_ceiling(target: Tensor, ceiling: float) -> Tensor:
+    """y <- min(y, c): the target is at most c, the largest return the task can pay (an
+    intervention, not in the paper: it stops a critic fit on a small fixed replay from carrying
+    values no episode can earn into the online phase; docs/results.md, fig. 2)."""
+    return target.clamp(max=ceiling)
+
+
 def critic_loss(q: Tensor, target: Tensor, weight: Tensor) -> Tensor:
     """L_1(Q_phi) = E[(Q_phi(s, a) - y)^2]   (eq. 4), summed over the critic ensemble [E, B].
 
@@ -83,6 +90,6 @@ def l2_decay_groups(module: torch.nn.Module, l2: float) -> list[dict]:
 
 
 __all__ = [
-    "soft_target", "value_floor", "critic_loss", "actor_loss", "q_filter", "bc_loss", "entropy_loss",
+    "soft_target", "value_floor", "value_ceiling", "critic_loss", "actor_loss", "q_filter", "bc_loss", "entropy_loss",
     "total_critic_loss", "total_actor_loss", "l2_decay_groups",
 ]

@@ -51,6 +51,9 @@ class SACConfig:
     # terminal state (a success, on the reach): Monte Carlo augmented actor-critic (Wilcox et al.
     # 2022), an extension, not in the paper
     value_floor: bool = False
+    # y <- min(y, c): the largest return the task pays (None: no ceiling); the intervention that
+    # tests why pre-training slows SAC+Demo's start (docs/results.md, fig. 2), not in the paper
+    value_ceiling: float | None = None
     # torch.compile the whole update into one graph (CompiledUpdate below): faster per update on a
     # CPU, but its first update compiles (tens of seconds, a few with the inductor cache warm)
     compile: bool = False
@@ -187,6 +190,9 @@ class SACAgent(torch.nn.Module):
             if cfg.value_floor:
                 y1 = L.value_floor(y1, batch["mc_return"])
                 yn = L.value_floor(yn, batch["mc_return"]) if yn is not None else None
+            if cfg.value_ceiling is not None:
+                y1 = L.value_ceiling(y1, cfg.value_ceiling)
+                yn = L.value_ceiling(yn, cfg.value_ceiling) if yn is not None else None
 
         # Critic step.
         q = self.critic.fused(obs, action)
@@ -286,11 +292,11 @@ class CompiledUpdate:
         cfg = a.cfg
         return (groups(a._critic_step, critic_net), groups(a._actor_alpha_step, actor_net), cfg.tau,
                 cfg.nstep, cfg.nstep_weight, cfg.bc, cfg.bc_weight, cfg.q_filter, cfg.actor_term, a.target_entropy,
-                cfg.value_floor)
+                cfg.value_floor, cfg.value_ceiling)
 
     def _build(self, spec: tuple):
         (critic_groups, actor_groups, tau, nstep, nstep_weight, bc, bc_weight, use_q_filter, want_term, entropy,
-         floor) = spec
+         floor, ceiling) = spec
 
         def adam_groups(groups, net, grads, state):
             for (hyper, index), (exp_avgs, exp_avg_sqs, steps) in zip(groups, state):
@@ -311,6 +317,9 @@ class CompiledUpdate:
             if floor:
                 y1 = L.value_floor(y1, batch["mc_return"])
                 yn = L.value_floor(yn, batch["mc_return"]) if nstep else None
+            if ceiling is not None:
+                y1 = L.value_ceiling(y1, ceiling)
+                yn = L.value_ceiling(yn, ceiling) if nstep else None
 
             def critic_objective(params):
                 q = ensemble_critic_apply(params, obs, action)

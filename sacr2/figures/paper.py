@@ -36,6 +36,11 @@ def _off(v) -> bool:
     return not v
 
 
+def _unset(v) -> bool:
+    """An option that is null, or absent from a record made before it existed."""
+    return v is None
+
+
 def _positive(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
 
@@ -44,7 +49,8 @@ def _positive(v) -> bool:
 SAC_DEMO = {"demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
             "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "demo.initial": 200, "algo.reset_to_demo": 0.0,
             "algo.nstep.enabled": False, "algo.bc.enabled": False,
-            "algo.value_floor": _off}  # the extension's value floor
+            "algo.value_floor": _off,  # the extension's value floor
+            "algo.value_ceiling": _unset}  # the fig. 2 intervention's ceiling (docs/results.md)
 SAC_DEMO_STAR = {**SAC_DEMO, "algo.nstep.enabled": True, "algo.bc.enabled": True}
 SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
@@ -55,7 +61,7 @@ DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner
 # drawn from every record (the notebook's default) they leave out the horizon study's runs.
 PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
 NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
-           "algo.value_floor": _off}
+           "algo.value_floor": _off, "algo.value_ceiling": _unset}
 NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
 PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": NO_DEMO_N}
 

@@ -250,7 +250,7 @@ def short_override(key: str, value: str) -> str:
     if key in flags and v in ("true", "false"):
         return flags[key][0] if v == "true" else flags[key][1]
     names = {"algo.rewards.bonus": "b", "algo.rewards.horizon": "N", "algo.pretrain_updates": "pretrain",
-             "algo.reset_to_demo": "reset", "demo.initial": "initial demos", "algo.rewards.scheme": "rewards",
+             "algo.reset_to_demo": "reset", "algo.value_ceiling": "Q ceiling", "demo.initial": "initial demos", "algo.rewards.scheme": "rewards",
              "buffer.demo_fraction": "demo fraction", "algo.l2": "L2"}
     if key == "demo" and v == "none":
         return "no demos"

@@ -185,11 +185,11 @@ def test_fused_adam_follows_optimizer_state_dict_round_trip():
     assert float(resumed.critic_opt.state_dict()["state"][0]["step"]) == 5
 
 
-@pytest.mark.parametrize("value_floor", [False, True])
-def test_compiled_update_equals_eager_update(value_floor):
+@pytest.mark.parametrize("value_floor,value_ceiling", [(False, None), (True, None), (False, 0.5)])
+def test_compiled_update_equals_eager_update(value_floor, value_ceiling):
     """SACConfig(compile=True): the whole update as one torch.compile graph, same numbers as eager."""
     kw = {"hidden": [16, 16], "nstep": True, "bc": True, "q_filter": True, "actor_term": True, "l2": 1e-3,
-          "value_floor": value_floor}
+          "value_floor": value_floor, "value_ceiling": value_ceiling}
     torch.manual_seed(0)
     eager = SACAgent(5, 3, SACConfig(**kw))
     compiled = SACAgent(5, 3, SACConfig(compile=True, **kw))

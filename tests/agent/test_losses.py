@@ -13,6 +13,12 @@ def test_soft_target_eq3_by_hand():
     assert y.tolist() == pytest.approx([11.89, 1.0])
 
 
+def test_value_ceiling_caps_only_targets_above_it():
+    # c = 100, the reach's success reward: 104.5 -> 100, while 100, 63.2 and -3 stay as they are
+    y = L.value_ceiling(torch.tensor([104.5, 100.0, 63.2, -3.0]), 100.0)
+    assert y.tolist() == pytest.approx([100.0, 100.0, 63.2, -3.0])
+
+
 def test_critic_loss_eq4_weighted_and_summed_over_critics():
     q = torch.tensor([[1.0, 2.0], [0.0, 4.0]])  # two critics, two samples
     y = torch.tensor([2.0, 2.0])

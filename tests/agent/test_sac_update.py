@@ -13,10 +13,11 @@ def _batch(n=8, obs_dim=3, act_dim=2, seed=0):
 
 
 @pytest.mark.parametrize("nstep", [False, True])
-@pytest.mark.parametrize("floor", [False, True])
-def test_critic_losses_match_reference(nstep, floor):
+@pytest.mark.parametrize("floor,ceiling", [(False, None), (True, None), (False, 0.5)])
+def test_critic_losses_match_reference(nstep, floor, ceiling):
     torch.manual_seed(0)
-    agent = SACAgent(3, 2, SACConfig(hidden=[16, 16], nstep=nstep, init_alpha=0.3, value_floor=floor))
+    agent = SACAgent(3, 2, SACConfig(hidden=[16, 16], nstep=nstep, init_alpha=0.3, value_floor=floor,
+                                     value_ceiling=ceiling))
     batch = _batch()
     before = copy.deepcopy(agent)
     rng = torch.get_rng_state()
@@ -36,6 +37,10 @@ def test_critic_losses_match_reference(nstep, floor):
             assert ((g > y1) & torch.isfinite(g)).any() and ((g < y1) & torch.isfinite(g)).any()
             y1 = torch.where(g > y1, g, y1)
             yn = torch.where(g > yn, g, yn) if nstep else yn
+        if ceiling is not None:  # y <- min(y, c): the batch has targets on both sides of c
+            assert (y1 > ceiling).any() and (y1 < ceiling).any()
+            y1 = torch.where(y1 > ceiling, torch.full_like(y1, ceiling), y1)
+            yn = torch.where(yn > ceiling, torch.full_like(yn, ceiling), yn) if nstep else yn
         q = critic_ref(before.critic, batch["obs"], batch["action"])
         l1 = sum((batch["weight"] * (q[e] - y1) ** 2).mean() for e in range(2))
     assert float(result.metrics["loss/critic_1step"]) == pytest.approx(float(l1), rel=1e-5)
