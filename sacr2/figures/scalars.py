@@ -78,7 +78,8 @@ def _k(x: float) -> str:
 
 
 def scalars_table(run_dirs: Sequence[Path], name: str, at: Sequence[float], above: float | None) -> str:
-    head = ["run", *(f"{name} at {_k(a)}" for a in at), "max"] + ([f"last above {above:g}"] if above is not None else [])
+    head = ["run", *(f"{name} at {_k(a)}" for a in at), "max"]
+    head += [f"last above {above:g}"] if above is not None else []
     lines = ["| " + " | ".join(head) + " |", "| --- |" + " ---: |" * (len(head) - 1)]
     for d in run_dirs:
         s = read_scalars(d / RECORDING, [name])[name]
