@@ -342,6 +342,22 @@ def test_ablation_fast_figure_draws_only_the_fast_demos_runs(tmp_path):
         {"SAC+Demo": "sac_demo", "SACR2": "sacr2"}
 
 
+def test_pretrain_ceiling_figure_sets_the_capped_runs_beside_fig_2s_pre_training_and_only_there(tmp_path):
+    runs = {"sac_demo": ["algo=sac_demo"], "no_pretrain": ["algo=sac_demo", "algo.pretrain_updates=0"],
+            "capped": ["algo=sac_demo", "algo.value_ceiling=100"],
+            "capped_50": ["algo=sac_demo", "algo.value_ceiling=50"]}  # another cap: no member's
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["pretrain_ceiling"]
+    assert [p.kind for p in fig.panels] == ["success", "length"]
+    assert {n: v.runs[0].path.name for n, v in paper.select(variants, fig.panels[0])} == {
+        "SAC+Demo, no pre-training": "no_pretrain", "SAC+Demo": "sac_demo", "SAC+Demo, Q targets <= 100": "capped"}
+    # fig. 2 drawn from every record leaves the capped runs out: its SAC+Demo is the uncapped one
+    assert {n: v.runs[0].path.name for n, v in paper.select(variants, paper.FIGURES["ablation"].panels[0])} == \
+        {"SAC+Demo": "sac_demo"}
+
+
 # --- CLI -----------------------------------------------------------------------------------
 
 def test_cli_writes_png_and_tables(abc, tmp_path, capsys):
@@ -452,7 +468,8 @@ def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
         figures_main(args + ["--figure", "fig2"])
     assert e.value.code == 2
     err = capsys.readouterr().err
-    assert "--figure 'fig2' is not a figure; one of: ablation, sota, nodemo, ablation_star, horizon, ablation_fast" in err
+    assert ("--figure 'fig2' is not a figure; one of: ablation, sota, nodemo, ablation_star, horizon, ablation_fast, "
+            "pretrain_ceiling") in err
 
 
 def bad(tmp_path, name, text):

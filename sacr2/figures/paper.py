@@ -169,6 +169,14 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                 tuple(_horizon_panels())),
     PaperFigure("ablation_fast", "Loss functions and SACR2 on demos timed like the agent (paper fig. 2; "
                 "docs/horizon.md)", tuple(_with_lengths(_losses_and_sacr2(FAST_DEMOS), "demos timed like the agent"))),
+    # Not a paper figure: the intervention that tests why pre-training slows fig. 2's SAC+Demo
+    # (docs/results.md): its critic targets capped at the reach's success reward, 100.
+    PaperFigure("pretrain_ceiling", "Pre-training with the critic targets capped at the success reward "
+                "(docs/results.md, fig. 2)", tuple(_with_lengths([Panel("Pre-training", (
+                    Member("SAC+Demo, no pre-training", {**SAC_DEMO, **PAPER_DEMOS, "algo.pretrain_updates": 0}),
+                    Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS}),
+                    Member("SAC+Demo, Q targets <= 100",
+                           {**SAC_DEMO, **PAPER_DEMOS, "algo.value_ceiling": 100.0})))], "default demos"))),
 ]}
 
 # What --paper draws: the paper's own figures (--figure NAME draws any of FIGURES).
