@@ -1,0 +1,5 @@
+- variant=sac_demo_ceiling
+- seed=2
+- +experiment=pretrain_ceiling
+- algo.compile=True
+- logger.rollout_every=2000

@@ -1,0 +1,10 @@
+- commit: faf49aabc8fe69adf2c0a7c179ee75b5ccb28d57
+  modified: []
+  start_update: 0
+  python: 3.11.7
+  packages:
+    torch: 2.13.0+cpu
+    mani_skill: 3.0.1
+    sapien: 3.0.3
+    numpy: 2.4.6
+    hydra-core: 1.3.8
