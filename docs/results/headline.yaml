@@ -35,3 +35,4 @@ rows:
   - {label: "SACR2, N = 9, b = 1", demos: none, table: horizon, variant: "SACR2, N = 9, b = 1"}
   - {label: "extension: SAC+Demo*, value floor", demos: default, table: horizon, variant: "SAC+Demo*, value floor (extension)"}
   - {label: "extension: SAC+Demo*, value floor", demos: fast, table: horizon, variant: "SAC+Demo*, value floor (extension), fast demos"}
+  - {label: "intervention: SAC+Demo, Q targets <= 100", demos: default, table: pretrain_ceiling, variant: "SAC+Demo, Q targets <= 100"}
