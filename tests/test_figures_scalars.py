@@ -56,3 +56,29 @@ def test_table_one_row_per_run_and_errors_name_the_file(tmp_path: Path, capsys) 
     (tmp_path / "runs" / "b" / "run.rrd").unlink()
     assert main([str(tmp_path / "runs")]) == 2
     assert "no run.rrd" in capsys.readouterr().err
+
+
+def test_a_result_record_keeps_the_scalars_and_reads_like_its_run(tmp_path: Path, capsys) -> None:
+    from sacr2.figures import archive_runs, load_run
+
+    run = make_run(tmp_path / "runs", "a")
+    (record,) = archive_runs([load_run(run)], tmp_path / "records")
+    kept = (record / "scalars.csv.xz").read_bytes()
+    args = ["--at", "1000,3000,5000", "--above", "100"]
+    assert main([str(run), *args]) == 0
+    from_run = capsys.readouterr().out
+    assert main([str(record), *args]) == 0               # no run.rrd there: its scalars.csv.xz
+    assert capsys.readouterr().out == from_run
+    assert "| a | 104.00 | 130.00 | 101.00 | 130.00 | 4k |" in from_run
+    assert main([str(record), "--name", "alpha", "--at", "6000"]) == 0
+    assert "| a | 0.40 | 0.90 |" in capsys.readouterr().out
+    # archived again, from the run or from the record itself: the same bytes
+    archive_runs([load_run(run)], tmp_path / "records")
+    archive_runs([load_run(record)], tmp_path / "records")
+    assert (record / "scalars.csv.xz").read_bytes() == kept
+    (copy,) = archive_runs([load_run(record)], tmp_path / "elsewhere")
+    assert (copy / "scalars.csv.xz").read_bytes() == kept
+
+    assert main([str(record), "--name", "loss/actor"]) == 2   # not one of the kept scalars
+    err = capsys.readouterr().err
+    assert "scalars.csv.xz" in err and "'loss/actor'" in err and "q/mean" in err

@@ -3,8 +3,9 @@
 A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of MB); its figures
 need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
 ``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length), ``.hydra/``
-(config and overrides) and ``provenance.yaml`` (the commit that produced it): itself a run folder
-for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different
+(config and overrides), ``provenance.yaml`` (the commit that produced it) and, from the run's
+recording, ``scalars.csv.xz`` (the critics' values and the entropy, :mod:`.scalars`): itself a
+run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different
 machines or days can be drawn together (``python -m sacr2.figures docs/results/runs/sota
 multirun/sota``; a run present in both is counted once).
 """
@@ -18,6 +19,8 @@ from typing import Sequence
 from sacr2.log.provenance import PROVENANCE
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
+from .scalars import RECORD as SCALARS
+from .scalars import write_record as write_scalars
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length")    # length: for the summary's final episode length
@@ -53,5 +56,8 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         tmp = folder / (ARCHIVED + ".tmp")
         tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
         tmp.replace(folder / ARCHIVED)      # an interrupted write leaves the old record whole
+        if write_scalars(run.path, folder) is None and (run.path / SCALARS).is_file() \
+                and (run.path / SCALARS).resolve() != (folder / SCALARS).resolve():
+            shutil.copyfile(run.path / SCALARS, folder / SCALARS)   # a record archived again
         written.append(folder)
     return written

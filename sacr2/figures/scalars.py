@@ -6,11 +6,14 @@ numbers: the viewer draws them, this puts them side by side across runs.
 
 prints one row per run: the value at each env step (the last one logged at or before it, as the
 viewer's latest-at), the largest value, and the last env step at which it was above ``--above``.
-Result records (``docs/results/runs``) keep no recording; this reads run folders.
+A result record keeps no recording, but ``--archive`` writes the critics' and the entropy's
+scalars (``KEPT``) beside its metrics as ``scalars.csv.xz``, which this reads in its place.
 """
 from __future__ import annotations
 
 import argparse
+import io
+import lzma
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -21,11 +24,15 @@ import pandas as pd
 from .runs import FiguresError, find_run_dirs
 
 RECORDING = "run.rrd"
+RECORD = "scalars.csv.xz"      # a result record's copy of the scalars in KEPT
+# what a record keeps: the critics' values and what sets the soft bonus (docs/results.md, fig. 2)
+KEPT = ("q/mean", "q/target_mean", "alpha", "policy/entropy")
 
 
-def read_scalars(rrd: str | Path, names: Sequence[str]) -> dict[str, pd.DataFrame]:
+def read_scalars(rrd: str | Path, names: Sequence[str], missing_ok: bool = False) -> dict[str, pd.DataFrame]:
     """{name: DataFrame(update, env_step, value)} sorted by update, for each scalar ``name``
-    (an entity path, with or without its leading /) logged in ``rrd``."""
+    (an entity path, with or without its leading /) logged in ``rrd``; ``missing_ok``: leave out
+    the names it does not hold instead of raising."""
     from rerun.chunk import RrdReader
 
     rrd = Path(rrd)
@@ -53,12 +60,51 @@ def read_scalars(rrd: str | Path, names: Sequence[str]) -> dict[str, pd.DataFram
     except (OSError, ValueError) as e:
         raise FiguresError(f"{rrd}: unreadable recording ({str(e).splitlines()[0]})") from None
     missing = [wanted[p] for p, v in parts.items() if not v]
-    if missing:
+    if missing and not missing_ok:
         have = sorted(p.lstrip("/") for p in seen if not p.startswith("/rollout"))
         raise FiguresError(f"{rrd}: no scalar {missing[0]!r} (it has: {', '.join(have) or 'none'})")
     # a resumed run's recording holds both segments: an update logged twice keeps its later value
     return {wanted[p]: pd.concat(v).drop_duplicates("update", keep="last").sort_values("update", ignore_index=True)
-            for p, v in parts.items()}
+            for p, v in parts.items() if v}
+
+
+def write_record(run_dir: Path, folder: Path) -> Path | None:
+    """``folder/scalars.csv.xz``: the scalars in KEPT of ``run_dir``'s recording, one row per log
+    (update, env_step, one column each); None when ``run_dir`` has no recording. Written whole
+    or not at all, and byte for byte the same for the same recording."""
+    rrd = Path(run_dir) / RECORDING
+    if not rrd.is_file():
+        return None
+    series = read_scalars(rrd, KEPT, missing_ok=True)
+    if not series:
+        return None
+    table = None
+    for name, s in series.items():
+        s = s.rename(columns={"value": name})
+        table = s if table is None else table.merge(s, on=["update", "env_step"], how="outer")
+    text = table.sort_values("update").to_csv(index=False, float_format="%.6g", lineterminator="\n")
+    out = Path(folder) / RECORD
+    tmp = out.with_name(RECORD + ".tmp")
+    tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
+    tmp.replace(out)
+    return out
+
+
+def load_series(run_dir: Path, name: str) -> pd.DataFrame:
+    """One scalar of a run folder (its recording) or of a result record (its scalars.csv.xz)."""
+    run_dir = Path(run_dir)
+    if (run_dir / RECORDING).is_file():
+        return read_scalars(run_dir / RECORDING, [name])[name]
+    record = run_dir / RECORD
+    if not record.is_file():
+        raise FiguresError(f"{run_dir}: no {RECORDING} and no {RECORD}")
+    table = pd.read_csv(io.BytesIO(lzma.decompress(record.read_bytes())))
+    kept = [c for c in table.columns if c not in ("update", "env_step")]
+    column = next((c for c in kept if c.strip("/") == name.strip("/")), None)
+    if column is None:
+        raise FiguresError(f"{record}: no scalar {name!r} (it keeps: {', '.join(kept)})")
+    s = table[["update", "env_step", column]].dropna()
+    return s.set_axis(["update", "env_step", "value"], axis=1).reset_index(drop=True)
 
 
 def value_at(series: pd.DataFrame, env_step: float) -> float:
@@ -82,7 +128,7 @@ def scalars_table(run_dirs: Sequence[Path], name: str, at: Sequence[float], abov
     head += [f"last above {above:g}"] if above is not None else []
     lines = ["| " + " | ".join(head) + " |", "| --- |" + " ---: |" * (len(head) - 1)]
     for d in run_dirs:
-        s = read_scalars(d / RECORDING, [name])[name]
+        s = load_series(d, name)
         cells = [f"{value_at(s, a):.2f}" for a in at] + [f"{s['value'].max():.2f}"]
         if above is not None:
             last = last_above(s, above)
@@ -105,11 +151,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error(f"--at {args.at!r}: not a comma-separated list of env steps")
     try:
         dirs = find_run_dirs(args.runs)
-        without = [d for d in dirs if not (d / RECORDING).is_file()]
+        without = [d for d in dirs if not ((d / RECORDING).is_file() or (d / RECORD).is_file())]
         if without and len(without) == len(dirs):
-            raise FiguresError(f"{without[0]}: no {RECORDING} (result records keep none; give run folders)")
+            raise FiguresError(f"{without[0]}: no {RECORDING} and no {RECORD} (a record archived before "
+                               "records kept scalars; give its run folder)")
         for d in without:
-            print(f"note: {d}: no {RECORDING}, skipped", file=sys.stderr)
+            print(f"note: {d}: no {RECORDING} and no {RECORD}, skipped", file=sys.stderr)
         print(scalars_table([d for d in dirs if d not in without], args.name, at, args.above))
     except FiguresError as e:
         print(f"error: {e}", file=sys.stderr)
