@@ -12,6 +12,7 @@ rows:
   - {label: without pre-training, demos: default, table: ablation, variant: "SAC+Demo, no pre-training"}
   - {label: "SAC+Demo* (+ L_n + L_BC)", demos: default, table: horizon, variant: "SAC+Demo*"}
   - {label: "SAC+Demo*, two buffers", demos: default, table: ablation_star, variant: "SAC+Demo*, two buffers"}
+  - {label: "SAC+Demo*, SACfD's PER", demos: default, table: ablation_star, variant: "SAC+Demo*, SACfD PER"}
   - {label: "SACR2, b = R/(N-1)", demos: default, table: ablation, variant: SACR2}
   - {label: "SACR2, b = R/(N-1), no relabelling", demos: default, table: ablation, variant: SACR2 no relabel}
   - {label: "SACR2*, b = 1", demos: default, table: horizon, variant: "SACR2*, b = 1"}
