@@ -19,8 +19,6 @@ from typing import Sequence
 from sacr2.log.provenance import PROVENANCE
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
-from .scalars import RECORD as SCALARS
-from .scalars import write_record as write_scalars
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length")    # length: for the summary's final episode length
@@ -31,6 +29,11 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
 
     xz stores no time stamp and the CSV no float noise, so archiving the same run again writes
     the same bytes (git sees no change)."""
+    # imported here, not with the package: python -m sacr2.figures.scalars would find its own
+    # module already imported (runpy warns)
+    from .scalars import RECORD as SCALARS
+    from .scalars import write_record as write_scalars
+
     dest = Path(dest)
     # a record is never overwritten by another run's (two sweeps' 0_sac_s0, say): check all first
     names: dict[str, Run] = {}
