@@ -32,7 +32,7 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
     # imported here, not with the package: python -m sacr2.figures.scalars would find its own
     # module already imported (runpy warns)
     from .scalars import RECORD as SCALARS
-    from .scalars import write_record as write_scalars
+    from .scalars import record_text as scalars_text
 
     dest = Path(dest)
     # a record is never overwritten by another run's (two sweeps' 0_sac_s0, say): check all first
@@ -51,16 +51,20 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
     for run in runs:
         folder = dest / run.path.name
         (folder / CONFIG.parent).mkdir(parents=True, exist_ok=True)
-        for part in (CONFIG, OVERRIDES, Path(PROVENANCE)):
+        # SCALARS: a record archived again has its scalars but no recording to draw them from
+        for part in (CONFIG, OVERRIDES, Path(PROVENANCE), Path(SCALARS)):
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
         kept = [c for c in KEPT_COLUMNS if c in run.metrics]
-        text = run.metrics[kept].astype("int64").to_csv(index=False)
-        tmp = folder / (ARCHIVED + ".tmp")
-        tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
-        tmp.replace(folder / ARCHIVED)      # an interrupted write leaves the old record whole
-        if write_scalars(run.path, folder) is None and (run.path / SCALARS).is_file() \
-                and (run.path / SCALARS).resolve() != (folder / SCALARS).resolve():
-            shutil.copyfile(run.path / SCALARS, folder / SCALARS)   # a record archived again
+        _write_xz(folder / ARCHIVED, run.metrics[kept].astype("int64").to_csv(index=False))
+        scalars = scalars_text(run.path)
+        if scalars is not None:
+            _write_xz(folder / SCALARS, scalars)
         written.append(folder)
     return written
+
+
+def _write_xz(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
+    tmp.replace(path)      # an interrupted write leaves the old record whole

@@ -21,7 +21,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from .curves import rolling_success
-from .runs import FiguresError, find_run_dirs, group_runs, load_runs
+from .runs import FiguresError, find_run_dirs, group_runs, load_runs, one_line_errors
 
 APP_ID = "sacr2"               # the application id of the training recordings (sacr2.log.recording)
 OVERLAY_APP_ID = "sacr2_compare"
@@ -80,6 +80,7 @@ def write_overlay(run_dirs: Sequence[str | Path], path: str | Path, window: int 
     return path
 
 
+@one_line_errors
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sacr2.figures.compare", description=__doc__.split("\n\n")[0])
     ap.add_argument("runs", nargs="+", metavar="RUN_DIRS", help="run folders, or folders holding them")
@@ -87,16 +88,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--overlay", action="store_true", help="also write compare.rrd: all runs' curves in one plot")
     ap.add_argument("--window", type=int, default=100)
     args = ap.parse_args(argv)
-    try:
-        dirs = find_run_dirs(args.runs)
-        out = Path(args.out)
-        bp = write_blueprint(out / "compare.rbl")
-        print(shlex.join(rerun_command(dirs, bp)))
-        if args.overlay:
-            print(shlex.join([rerun_exe(), str(write_overlay(dirs, out / "compare.rrd", args.window))]))
-    except FiguresError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    dirs = find_run_dirs(args.runs)
+    out = Path(args.out)
+    bp = write_blueprint(out / "compare.rbl")
+    print(shlex.join(rerun_command(dirs, bp)))
+    if args.overlay:
+        print(shlex.join([rerun_exe(), str(write_overlay(dirs, out / "compare.rrd", args.window))]))
     return 0
 
 

@@ -23,7 +23,7 @@ from typing import Sequence
 import pandas as pd
 import yaml
 
-from .runs import FiguresError
+from .runs import FiguresError, one_line_errors
 
 # the rows come from docs/results/headline.yaml; the markers say so to whoever edits the README
 BEGIN = "<!-- headline table: docs/results/headline.yaml, python -m sacr2.figures.headline --write -->"
@@ -142,6 +142,7 @@ def _write_atomic(path: Path, text: str) -> None:
         raise
 
 
+@one_line_errors
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sacr2.figures.headline",
                                  description="The README's headline table from the committed summary tables.")
@@ -154,30 +155,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     mode.add_argument("--check", action="store_true", help="exit 1 if the table in --readme differs")
     args = ap.parse_args(argv)
     readme = Path(args.readme)
+    rows = load_spec(args.spec)
+    table = headline_table(rows, args.results or Path(args.spec).parent)
+    if not (args.write or args.check):
+        print(table)
+        return 0
     try:
-        rows = load_spec(args.spec)
-        table = headline_table(rows, args.results or Path(args.spec).parent)
-        if not (args.write or args.check):
-            print(table)
-            return 0
-        try:
-            text = readme.read_text()
-        except OSError as e:
-            raise FiguresError(f"{readme}: cannot read ({e.strerror})") from None
-        if args.check:
-            if current_block(text, readme) != table:
-                print(f"{readme}: the headline table is stale; run python -m sacr2.figures.headline --write",
-                      file=sys.stderr)
-                return 1
-            print(f"{readme}: headline table up to date ({len(rows)} rows)")
-            return 0
-        new = replace_block(text, table, readme)
-        if new != text:
-            _write_atomic(readme, new)
-        print(f"wrote {readme} ({len(rows)} rows{'' if new != text else ', unchanged'})")
-    except FiguresError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+        text = readme.read_text()
+    except OSError as e:
+        raise FiguresError(f"{readme}: cannot read ({e.strerror})") from None
+    if args.check:
+        if current_block(text, readme) != table:
+            print(f"{readme}: the headline table is stale; run python -m sacr2.figures.headline --write",
+                  file=sys.stderr)
+            return 1
+        print(f"{readme}: headline table up to date ({len(rows)} rows)")
+        return 0
+    new = replace_block(text, table, readme)
+    if new != text:
+        _write_atomic(readme, new)
+    print(f"wrote {readme} ({len(rows)} rows{'' if new != text else ', unchanged'})")
     return 0
 
 

@@ -8,10 +8,12 @@ cannot change what is learnt (logging, device, threads, checkpoint cadence) are 
 """
 from __future__ import annotations
 
+import functools
 import math
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -32,6 +34,18 @@ IGNORED_KEYS = VARIANT_IGNORED_KEYS
 
 class FiguresError(Exception):
     """Bad input for the figures: the CLI prints it as one line and exits 2."""
+
+
+def one_line_errors(main: Callable[[Sequence[str] | None], int]) -> Callable[[Sequence[str] | None], int]:
+    """A command's ``main``, with a FiguresError printed as one line and exit status 2."""
+    @functools.wraps(main)
+    def wrapped(argv: Sequence[str] | None = None) -> int:
+        try:
+            return main(argv)
+        except FiguresError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+    return wrapped
 
 
 @dataclass

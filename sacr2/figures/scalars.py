@@ -12,8 +12,6 @@ scalars (``KEPT``) beside its metrics as ``scalars.csv.xz``, which this reads in
 from __future__ import annotations
 
 import argparse
-import io
-import lzma
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -21,7 +19,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .runs import FiguresError, find_run_dirs
+from .runs import FiguresError, find_run_dirs, one_line_errors
 
 RECORDING = "run.rrd"
 RECORD = "scalars.csv.xz"      # a result record's copy of the scalars in KEPT
@@ -68,10 +66,10 @@ def read_scalars(rrd: str | Path, names: Sequence[str], missing_ok: bool = False
             for p, v in parts.items() if v}
 
 
-def write_record(run_dir: Path, folder: Path) -> Path | None:
-    """``folder/scalars.csv.xz``: the scalars in KEPT of ``run_dir``'s recording, one row per log
-    (update, env_step, one column each); None when ``run_dir`` has no recording. Written whole
-    or not at all, and byte for byte the same for the same recording."""
+def record_text(run_dir: Path) -> str | None:
+    """What a record's ``scalars.csv.xz`` holds: the scalars in KEPT of ``run_dir``'s recording,
+    one row per log (update, env_step, one column each), the same text for the same recording;
+    None when ``run_dir`` has no recording."""
     rrd = Path(run_dir) / RECORDING
     if not rrd.is_file():
         return None
@@ -82,12 +80,7 @@ def write_record(run_dir: Path, folder: Path) -> Path | None:
     for name, s in series.items():
         s = s.rename(columns={"value": name})
         table = s if table is None else table.merge(s, on=["update", "env_step"], how="outer")
-    text = table.sort_values("update").to_csv(index=False, float_format="%.6g", lineterminator="\n")
-    out = Path(folder) / RECORD
-    tmp = out.with_name(RECORD + ".tmp")
-    tmp.write_bytes(lzma.compress(text.encode(), preset=9 | lzma.PRESET_EXTREME))
-    tmp.replace(out)
-    return out
+    return table.sort_values("update").to_csv(index=False, float_format="%.6g", lineterminator="\n")
 
 
 def load_series(run_dir: Path, name: str) -> pd.DataFrame:
@@ -98,7 +91,7 @@ def load_series(run_dir: Path, name: str) -> pd.DataFrame:
     record = run_dir / RECORD
     if not record.is_file():
         raise FiguresError(f"{run_dir}: no {RECORDING} and no {RECORD}")
-    table = pd.read_csv(io.BytesIO(lzma.decompress(record.read_bytes())))
+    table = pd.read_csv(record)
     kept = [c for c in table.columns if c not in ("update", "env_step")]
     column = next((c for c in kept if c.strip("/") == name.strip("/")), None)
     if column is None:
@@ -137,6 +130,7 @@ def scalars_table(run_dirs: Sequence[Path], name: str, at: Sequence[float], abov
     return "\n".join(lines)
 
 
+@one_line_errors
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sacr2.figures.scalars",
                                  description="A logged training scalar of each run, at given env steps.")
@@ -149,18 +143,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         at = [float(a) for a in args.at.split(",") if a.strip()]
     except ValueError:
         ap.error(f"--at {args.at!r}: not a comma-separated list of env steps")
-    try:
-        dirs = find_run_dirs(args.runs)
-        without = [d for d in dirs if not ((d / RECORDING).is_file() or (d / RECORD).is_file())]
-        if without and len(without) == len(dirs):
-            raise FiguresError(f"{without[0]}: no {RECORDING} and no {RECORD} (a record archived before "
-                               "records kept scalars; give its run folder)")
-        for d in without:
-            print(f"note: {d}: no {RECORDING} and no {RECORD}, skipped", file=sys.stderr)
-        print(scalars_table([d for d in dirs if d not in without], args.name, at, args.above))
-    except FiguresError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    dirs = find_run_dirs(args.runs)
+    without = [d for d in dirs if not ((d / RECORDING).is_file() or (d / RECORD).is_file())]
+    if without and len(without) == len(dirs):
+        raise FiguresError(f"{without[0]}: no {RECORDING} and no {RECORD} (a record archived before "
+                           "records kept scalars; give its run folder)")
+    for d in without:
+        print(f"note: {d}: no {RECORDING} and no {RECORD}, skipped", file=sys.stderr)
+    print(scalars_table([d for d in dirs if d not in without], args.name, at, args.above))
     return 0
 
 
