@@ -270,6 +270,10 @@ def test_paper_figures_leave_out_the_horizon_studys_runs(tmp_path):
         "b5_n9": ["algo=sacr2_star", "algo.rewards.bonus=5", "algo.rewards.horizon=9"],
         "b1": ["algo=sacr2_star", "algo.rewards.bonus=1"],
         "nodemo_n9": ["algo=sacr2", "demo=none", "algo.rewards.horizon_no_demo=9"],
+        # the pick task's (its own figure)
+        "sac_demo_pick": ["algo=sac_demo", "task=pick"], "star_pick": ["algo=sac_demo_star", "task=pick"],
+        "b5_pick": ["algo=sacr2_star", "algo.rewards.bonus=5", "task=pick"],
+        "r2_nodemo_pick": ["algo=sacr2", "demo=none", "task=pick"],
     }
     for name, ov in runs.items():
         write_run(tmp_path / name, ov + ["seed=0"], A)
@@ -281,6 +285,29 @@ def test_paper_figures_leave_out_the_horizon_studys_runs(tmp_path):
     assert picked("sota") == {"SAC+Demo*": "star", "SACR2*, b = 5": "b5", "SACR2*, b = 10, no relabel": "b10_nr"}
     assert picked("nodemo") == {"SACR2": "r2_nodemo"}
     assert picked("ablation_star", 0) == {"SAC+Demo*": "star"}
+
+
+def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
+    runs = {
+        "sac": ["algo=sac", "task=pick"], "sac_demo": ["algo=sac_demo", "task=pick"],
+        "star": ["algo=sac_demo_star", "task=pick"],
+        "r2_b1": ["algo=sacr2", "algo.rewards.bonus=1", "task=pick"],
+        "r2star_b1": ["algo=sacr2_star", "algo.rewards.bonus=1", "task=pick"],
+        # not the study's: another bonus, no relabelling, and the reach's runs
+        "r2star_b5": ["algo=sacr2_star", "algo.rewards.bonus=5", "task=pick"],
+        "r2star_b1_nr": ["algo=sacr2_star", "algo.rewards.bonus=1", "algo.rewards.relabel=false", "task=pick"],
+        "star_reach": ["algo=sac_demo_star"], "sac_reach": ["algo=sac"],
+    }
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A, length=50)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["pick"]
+    assert [p.kind for p in fig.panels] == ["success", "length"]
+    for panel in fig.panels:
+        assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
+            "SAC": "sac", "SAC+Demo": "sac_demo", "SAC+Demo*": "star", "SACR2, b = 1": "r2_b1",
+            "SACR2*, b = 1": "r2star_b1"}
+    assert "pick" not in paper.PAPER_FIGURES  # --paper draws the paper's own figures, on the reach
 
 
 def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):

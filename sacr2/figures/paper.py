@@ -45,8 +45,11 @@ def _positive(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
 
 
+# The paper's task, the reach (tasks/reach.py); the pick (task=pick) has a figure of its own.
+REACH = {"task.id": "ReachTarget-v1"}
+PICK = {"task.id": "PickCube-v1"}
 # SAC+Demo (paper sec. 5): demos in one buffer, PER, 3000 pre-training updates on 200 demos.
-SAC_DEMO = {"demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
+SAC_DEMO = {**REACH, "demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
             "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "demo.initial": 200, "algo.reset_to_demo": 0.0,
             "algo.nstep.enabled": False, "algo.bc.enabled": False,
             "algo.value_floor": _off,  # the extension's value floor
@@ -60,7 +63,7 @@ DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner
 # The paper's own figures draw the default demos with N their mean length (paper sec. 4), so that
 # drawn from every record (the notebook's default) they leave out the horizon study's runs.
 PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
-NO_DEMO = {"demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
+NO_DEMO = {**REACH, "demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off, "algo.value_ceiling": _unset}
 NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
 PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": NO_DEMO_N}
@@ -143,6 +146,16 @@ def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
     return Member(name, {**SACR2_STAR, **PAPER_DEMOS, "algo.rewards.bonus": bonus, "algo.rewards.relabel": relabel})
 
 
+def _pick_members() -> tuple[Member, ...]:
+    """conf/experiment/pick.yaml's variants: SACR2's b = 1, as the horizon study concludes."""
+    sacr2 = {**PAPER_DEMOS, **PICK, "algo.rewards.bonus": 1.0, "algo.rewards.relabel": True}
+    return (Member("SAC", {**NO_DEMO, **PICK, "algo.rewards.scheme": "env"}),
+            Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS, **PICK}),
+            Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}),
+            Member("SACR2, b = 1", {**SACR2, **sacr2}),
+            Member("SACR2*, b = 1", {**SACR2_STAR, **sacr2}))
+
+
 def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
     """Each panel twice: its success rate, then the length of its successes (where SACR2 dawdles)."""
     return [q for p in panels for q in (Panel(f"{p.title}, {where}", p.members),
@@ -177,6 +190,9 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                     Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS}),
                     Member("SAC+Demo, Q targets <= 100",
                            {**SAC_DEMO, **PAPER_DEMOS, "algo.value_ceiling": 100.0})))], "default demos"))),
+    # Not a paper figure: the paper's question on a second task (+experiment=pick, README).
+    PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
+                tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}
 
 # What --paper draws: the paper's own figures (--figure NAME draws any of FIGURES).
