@@ -1,0 +1,5 @@
+- variant=sac_demo_star_pretrain_20k_2000
+- seed=3
+- +experiment=ablation_star
+- algo.compile=True
+- logger.rollout_every=2000
