@@ -87,7 +87,7 @@ algo:
   value_ceiling: null
   compile: true
 budget:
-  updates: 130000
+  updates: 260000
   warmup_scale: 1.0
 seed: 0
 device: cpu
