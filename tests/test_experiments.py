@@ -29,6 +29,9 @@ def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
     variants = _compose("+experiment=pick").hydra.sweeper.params.variant.split(",")
     runs = {v: _compose("+experiment=pick", f"variant={v}") for v in variants}
     assert {r.task.id for r in runs.values()} == {"PickCube-v1"}
+    # twice the paper's budget (SAC+Demo* solves the pick only past it), and smoke still wins
+    assert {r.budget.updates for r in runs.values()} == {2 * _v("sac").budget.updates}
+    assert _compose("+experiment=pick", "variant=sac", "budget=smoke").budget.updates == 300
     assert runs["sac"].demo.source == "none"
     assert all(runs[v].demo.source == "planner" for v in ("sac_demo", "sac_demo_star", "sacr2_b1", "sacr2_star_b1"))
     for v in ("sacr2_b1", "sacr2_star_b1"):
