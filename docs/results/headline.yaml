@@ -13,6 +13,8 @@ rows:
   - {label: "SAC+Demo* (+ L_n + L_BC)", demos: default, table: horizon, variant: "SAC+Demo*"}
   - {label: "SAC+Demo*, two buffers", demos: default, table: ablation_star, variant: "SAC+Demo*, two buffers"}
   - {label: "SAC+Demo*, SACfD's PER", demos: default, table: ablation_star, variant: "SAC+Demo*, SACfD PER"}
+  - {label: "SAC+Demo*, reset to demos", demos: default, table: ablation_star, variant: "SAC+Demo*, reset to demos"}
+  - {label: "SAC+Demo*, 20000 pre-training updates on 2000 demos", demos: default, table: ablation_star, variant: "SAC+Demo*, 20000 updates on 2000 demos"}
   - {label: "SACR2, b = R/(N-1)", demos: default, table: ablation, variant: SACR2}
   - {label: "SACR2, b = R/(N-1), no relabelling", demos: default, table: ablation, variant: SACR2 no relabel}
   - {label: "SACR2*, b = 1", demos: default, table: horizon, variant: "SACR2*, b = 1"}
