@@ -1,0 +1,102 @@
+task:
+  id: ReachTarget-v1
+  robot: panda_stick
+  control_mode: pd_joint_delta_pos
+  max_episode_steps: 100
+  success_reward: 100.0
+  target_radius: 0.05
+  target_low:
+  - -0.1
+  - -0.3
+  - 0.1
+  target_high:
+  - 0.3
+  - 0.3
+  - 0.5
+  num_envs: 1
+  sim_backend: physx_cpu
+  render_size: 256
+buffer:
+  kind: one
+  capacity: 1000000
+  demo_fraction: null
+  per:
+    enabled: true
+    alpha: 0.4
+    beta0: 0.6
+    eps: 0.001
+    sacfd: false
+    lambda3: 1.0
+    eps_demo: 1.0
+demo:
+  source: planner
+  path: null
+  count: 1600
+  initial: 800
+  ratio: 0.1
+  seed: 0
+  keep_failures: false
+  max_attempts: null
+  planner:
+    ik_tol: 0.001
+    ik_iters: 100
+    ik_damping: 0.01
+    ik_restarts: 10
+    ik_null_gain: 0.1
+    check_resolution: 0.01
+    rrt_timeout: 1.0
+    v_max: 0.6
+    a_max: 4.0
+    dt: 0.05
+    goal_depth: null
+    goal_samples: 1
+algo:
+  name: sac_demo
+  gamma: 0.99
+  tau: 0.005
+  lr_actor: 0.0003
+  lr_critic: 0.0003
+  lr_alpha: 0.0003
+  hidden:
+  - 256
+  - 256
+  init_alpha: 1.0
+  target_entropy: null
+  batch_size: 64
+  env_steps_per_update: 2
+  random_steps: 1000
+  pretrain_updates: 10000
+  l2: 1.0e-05
+  nstep:
+    enabled: false
+    'n': 5
+    weight: 1.0
+  bc:
+    enabled: false
+    weight: 2.0
+    q_filter: false
+  rewards:
+    scheme: env
+    bonus: auto
+    relabel: true
+    horizon: auto
+    horizon_no_demo: 13
+  reset_to_demo: 0.0
+  compile: true
+budget:
+  updates: 130000
+  warmup_scale: 1.0
+seed: 2
+device: cpu
+resume: null
+torch_threads: 1
+flush_denormal: true
+train:
+  checkpoint_every: 10000
+  log_every: 250
+  success_window: 100
+logger:
+  spawn: false
+  rollout_every: 2000
+  progress: auto
+  progress_every_s: 60

@@ -1,0 +1,5 @@
+- variant=sac_demo_pretrain_10k_800
+- seed=3
+- +experiment=ablation
+- algo.compile=True
+- logger.rollout_every=2000
