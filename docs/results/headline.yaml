@@ -10,6 +10,7 @@ rows:
   - {label: "+ SACfD's PER", demos: default, table: ablation, variant: "SAC+Demo, SACfD PER"}
   - {label: "+ reset to demos", demos: default, table: ablation, variant: "SAC+Demo, reset to demos"}
   - {label: without pre-training, demos: default, table: ablation, variant: "SAC+Demo, no pre-training"}
+  - {label: "+ 10000 pre-training updates on 800 demos", demos: default, table: ablation, variant: "SAC+Demo, 10000 updates on 800 demos"}
   - {label: "SAC+Demo* (+ L_n + L_BC)", demos: default, table: horizon, variant: "SAC+Demo*"}
   - {label: "SAC+Demo*, two buffers", demos: default, table: ablation_star, variant: "SAC+Demo*, two buffers"}
   - {label: "SAC+Demo*, SACfD's PER", demos: default, table: ablation_star, variant: "SAC+Demo*, SACfD PER"}
