@@ -586,6 +586,7 @@ def test_notebook_runs_on_synthetic_runs(tmp_path, monkeypatch):
     assert any("SACR2*" in o.get("data", {}).get("text/markdown", "") for o in sota)
     text = lambda src: "".join(o.get("text", "") for o in outputs[src])  # noqa: E731
     assert "no runs for nodemo" in text('figure("nodemo")')
+    assert "no runs for pick" in text('figure("pick")')              # reach runs never join it
     assert (tmp_path / "out" / "sota.png").read_bytes()[:8] == PNG_MAGIC
     assert (tmp_path / "out" / "ablation_star.png").exists()          # SAC+Demo* alone is its baseline
     assert not (tmp_path / "out" / "nodemo.png").exists()
