@@ -73,6 +73,17 @@ def _v(variant):
     return _compose(f"variant={variant}")
 
 
+def test_the_pick_studys_test_of_b_1_is_sacr2_star_with_only_a_smaller_bonus():
+    low = _compose("+experiment=pick", "variant=sacr2_star_b05")
+    ref = _compose("+experiment=pick", "variant=sacr2_star_b1")
+    neutral = ref.task.success_reward * (1 - ref.algo.gamma)     # docs/horizon.md: R (1 - gamma)
+    assert ref.algo.rewards.bonus == pytest.approx(neutral) and low.algo.rewards.bonus == 0.5 < neutral
+    a, b = OmegaConf.to_container(low.algo), OmegaConf.to_container(ref.algo)
+    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
+    assert a == b and OmegaConf.to_container(low.demo) == OmegaConf.to_container(ref.demo)
+    assert low.hydra.sweep.dir == "multirun/pick"
+
+
 def test_variants_change_only_what_they_name():
     base = OmegaConf.to_container(_v("sac_demo"), resolve=False)
     two = OmegaConf.to_container(_v("sac_demo_two_buffers"), resolve=False)

@@ -293,6 +293,7 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
         "star": ["algo=sac_demo_star", "task=pick"],
         "r2_b1": ["algo=sacr2", "algo.rewards.bonus=1", "task=pick"],
         "r2star_b1": ["algo=sacr2_star", "algo.rewards.bonus=1", "task=pick"],
+        "r2star_b05": ["algo=sacr2_star", "algo.rewards.bonus=0.5", "task=pick"],
         # not the study's: another bonus, no relabelling, and the reach's runs
         "r2star_b5": ["algo=sacr2_star", "algo.rewards.bonus=5", "task=pick"],
         "r2star_b1_nr": ["algo=sacr2_star", "algo.rewards.bonus=1", "algo.rewards.relabel=false", "task=pick"],
@@ -306,7 +307,7 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
     for panel in fig.panels:
         assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
             "SAC": "sac", "SAC+Demo": "sac_demo", "SAC+Demo*": "star", "SACR2, b = 1": "r2_b1",
-            "SACR2*, b = 1": "r2star_b1"}
+            "SACR2*, b = 1": "r2star_b1", "SACR2*, b = 0.5": "r2star_b05"}
     assert "pick" not in paper.PAPER_FIGURES  # --paper draws the paper's own figures, on the reach
 
 
