@@ -83,14 +83,19 @@ def record_text(run_dir: Path) -> str | None:
     return table.sort_values("update").to_csv(index=False, float_format="%.6g", lineterminator="\n")
 
 
+def has_scalars(run_dir: Path) -> bool:
+    """Whether ``load_series`` has something to read: a recording, or a record's scalars."""
+    return (Path(run_dir) / RECORDING).is_file() or (Path(run_dir) / RECORD).is_file()
+
+
 def load_series(run_dir: Path, name: str) -> pd.DataFrame:
     """One scalar of a run folder (its recording) or of a result record (its scalars.csv.xz)."""
     run_dir = Path(run_dir)
+    if not has_scalars(run_dir):
+        raise FiguresError(f"{run_dir}: no {RECORDING} and no {RECORD}")
     if (run_dir / RECORDING).is_file():
         return read_scalars(run_dir / RECORDING, [name])[name]
     record = run_dir / RECORD
-    if not record.is_file():
-        raise FiguresError(f"{run_dir}: no {RECORDING} and no {RECORD}")
     table = pd.read_csv(record)
     kept = [c for c in table.columns if c not in ("update", "env_step")]
     column = next((c for c in kept if c.strip("/") == name.strip("/")), None)
@@ -144,7 +149,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError:
         ap.error(f"--at {args.at!r}: not a comma-separated list of env steps")
     dirs = find_run_dirs(args.runs)
-    without = [d for d in dirs if not ((d / RECORDING).is_file() or (d / RECORD).is_file())]
+    without = [d for d in dirs if not has_scalars(d)]
     if without and len(without) == len(dirs):
         raise FiguresError(f"{without[0]}: no {RECORDING} and no {RECORD} (a record archived before "
                            "records kept scalars; give its run folder)")
