@@ -176,13 +176,14 @@ def _record(rec, episode: int, r: Rollout, counters: dict[str, Any]) -> None:
 
 
 def _values(agent, rollouts: Sequence[Rollout], outcomes: list[dict[str, Any]]) -> dict[str, Any]:
-    from sacr2.values import critic_values, profile_by_steps_to_go
+    from sacr2.values import critic_values, profile_by_steps_to_go, slopes
 
     values = [critic_values(agent, r.obs, r.action) for r in rollouts]
     for outcome, q in zip(outcomes, values):
         outcome["q"] = [round(float(v), 4) for v in q]
     wins = [q for q, r in zip(values, rollouts) if r.success]
-    return {"alpha": float(agent.alpha), "values_by_steps_to_go": profile_by_steps_to_go(wins)}
+    profile = profile_by_steps_to_go(wins)
+    return {"alpha": float(agent.alpha), "values_by_steps_to_go": profile, "value_slopes": slopes(profile)}
 
 
 def _checkpoint_info(counters: dict[str, Any]) -> dict[str, Any]:
@@ -202,6 +203,8 @@ def report(summary: dict[str, Any]) -> str:
         rows = [r for r in summary["values_by_steps_to_go"] if r["episodes"] >= 3]
         lines.append("critic's value k steps before the success (mean over successes): "
                      + (", ".join(f"k={r['steps_to_go']} {r['mean']:.1f}" for r in rows) or "- (fewer than 3)"))
+        lines.append("its change per step farther from the success (least squares): " + ", ".join(
+            f"k={k} {'-' if v is None else f'{v:+.2f}'}" for k, v in summary["value_slopes"].items()))
     return "\n".join(lines)
 
 

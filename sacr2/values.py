@@ -44,3 +44,13 @@ def slope(profile: Sequence[dict[str, Any]], first: int, last: int) -> float | N
         return None
     k = np.array([r["steps_to_go"] for r in rows], dtype=float)
     return float(np.polyfit(k, np.array([r["mean"] for r in rows]), 1)[0])
+
+
+# The last 10 steps before a success (where a bonus of the paper's N pays most), and the 20 before
+# them: the two slopes that docs/horizon.md and docs/pick.md compare between agents.
+SLOPE_RANGES = ((1, 10), (10, 30))
+
+
+def slopes(profile: Sequence[dict[str, Any]]) -> dict[str, float | None]:
+    """``slope`` over each of SLOPE_RANGES, keyed "first-last"."""
+    return {f"{a}-{b}": slope(profile, a, b) for a, b in SLOPE_RANGES}

@@ -83,7 +83,7 @@ def test_the_policy_is_deterministic_record_false_writes_no_recording_seed_picks
 
 def test_values_true_gives_every_step_the_critics_value_of_the_action_taken(run_dir, recorded):
     from sacr2.evaluate import build_agent, load_run
-    from sacr2.values import critic_values
+    from sacr2.values import critic_values, slope
 
     _, first = recorded
     try:
@@ -107,6 +107,8 @@ def test_values_true_gives_every_step_the_critics_value_of_the_action_taken(run_
     assert ev["outcomes"][0]["q"][0] == pytest.approx(q0, abs=1e-3)
     wins = [o for o in ev["outcomes"] if o["success"]]
     assert [r["episodes"] for r in ev["values_by_steps_to_go"]][:1] == ([len(wins)] if wins else [])
+    assert ev["value_slopes"] == {"1-10": slope(ev["values_by_steps_to_go"], 1, 10),
+                                  "10-30": slope(ev["values_by_steps_to_go"], 10, 30)}
     assert ev["alpha"] > 0
 
 
@@ -154,3 +156,19 @@ def test_reset_seeds_are_disjoint_from_training_rollouts_and_demos():
 ])
 def test_wilson_interval(k, n, low, high):
     assert wilson_interval(k, n) == pytest.approx((low, high), abs=1e-4)
+
+
+def test_the_report_prints_the_value_profile_and_its_two_slopes():
+    from sacr2.evaluate import report
+    from sacr2.values import slopes
+
+    # a critic that charges 2 per step, along successes of 10 steps: slope -2 over the last 10,
+    # and too few rows (k = 10 only) for the 20 before them
+    profile = [{"steps_to_go": k, "mean": 100.0 - 2 * k, "episodes": 4} for k in range(1, 11)]
+    summary = {"run_dir": "RUN", "checkpoint": {"updates": 7, "env_steps": 14}, "success_rate": 1.0,
+               "ci_low": 0.5, "ci_high": 1.0, "successes": 4, "episodes": 4, "seed": 0,
+               "mean_success_length": 10.0, "values_by_steps_to_go": profile, "value_slopes": slopes(profile)}
+    lines = report(summary).splitlines()
+    assert lines[-2].endswith("k=1 98.0, k=2 96.0, k=3 94.0, k=4 92.0, k=5 90.0, k=6 88.0, k=7 86.0, "
+                              "k=8 84.0, k=9 82.0, k=10 80.0")
+    assert lines[-1] == "its change per step farther from the success (least squares): k=1-10 -2.00, k=10-30 -"
