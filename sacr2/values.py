@@ -46,8 +46,8 @@ def slope(profile: Sequence[dict[str, Any]], first: int, last: int) -> float | N
     return float(np.polyfit(k, np.array([r["mean"] for r in rows]), 1)[0])
 
 
-# The last 10 steps before a success (where a bonus of the paper's N pays most), and the 20 before
-# them: the two slopes that docs/horizon.md and docs/pick.md compare between agents.
+# Near the success and farther back: the two slopes docs/pick.md compares between agents, so that
+# `sacr2.evaluate values=true` prints the figures the docs quote.
 SLOPE_RANGES = ((1, 10), (10, 30))
 
 
