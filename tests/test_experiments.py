@@ -14,6 +14,18 @@ def _compose(*overrides):
         return compose("config", overrides=list(overrides), return_hydra_config=True)
 
 
+def _algo_but(cfg, *keys):
+    """cfg.algo as a plain dict with the dotted ``keys`` blanked: what two variants share apart from them."""
+    algo = OmegaConf.to_container(cfg.algo)
+    for key in keys:
+        *path, last = key.split(".")
+        node = algo
+        for part in path:
+            node = node[part]
+        node[last] = None
+    return algo
+
+
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
 HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast",  # docs/horizon.md
                  "value_floor", "value_floor_fast"}
@@ -39,9 +51,7 @@ def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
         assert (runs[v].algo.rewards.bonus, runs[v].algo.rewards.horizon) == (1.0, "auto")
     assert not runs["sacr2_b1"].algo.bc.enabled and runs["sacr2_star_b1"].algo.bc.enabled
     # SACR2 at b = 1 differs from the paper's SACR2 only in the bonus
-    a, b = OmegaConf.to_container(runs["sacr2_b1"].algo), OmegaConf.to_container(_v("sacr2").algo)
-    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
-    assert a == b
+    assert _algo_but(runs["sacr2_b1"], "rewards.bonus") == _algo_but(_v("sacr2"), "rewards.bonus")
 
 
 def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default_ones():
@@ -54,9 +64,7 @@ def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default
     # the only differences from sota's b = 5 are the bonus and where the runs go
     b5 = _compose("+experiment=sota", "variant=sacr2_star_b5")
     assert OmegaConf.to_container(b1.demo) == OmegaConf.to_container(b5.demo)
-    a, b = OmegaConf.to_container(b1.algo), OmegaConf.to_container(b5.algo)
-    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
-    assert a == b
+    assert _algo_but(b1, "rewards.bonus") == _algo_but(b5, "rewards.bonus")
 
 
 @pytest.mark.parametrize("name", EXPERIMENTS)
@@ -78,9 +86,8 @@ def test_the_pick_studys_test_of_b_1_is_sacr2_star_with_only_a_smaller_bonus():
     ref = _compose("+experiment=pick", "variant=sacr2_star_b1")
     neutral = ref.task.success_reward * (1 - ref.algo.gamma)     # docs/horizon.md: R (1 - gamma)
     assert ref.algo.rewards.bonus == pytest.approx(neutral) and low.algo.rewards.bonus == 0.5 < neutral
-    a, b = OmegaConf.to_container(low.algo), OmegaConf.to_container(ref.algo)
-    a["rewards"]["bonus"] = b["rewards"]["bonus"] = None
-    assert a == b and OmegaConf.to_container(low.demo) == OmegaConf.to_container(ref.demo)
+    assert _algo_but(low, "rewards.bonus") == _algo_but(ref, "rewards.bonus")
+    assert OmegaConf.to_container(low.demo) == OmegaConf.to_container(ref.demo)
     assert low.hydra.sweep.dir == "multirun/pick"
 
 
@@ -106,9 +113,8 @@ def test_variants_change_only_what_they_name():
     assert nodemo.demo.source == sac.demo.source == "none"
     assert nodemo.algo.rewards.scheme == "sacr2" and sac.algo.rewards.scheme == "env"
     # SACR2 without demos is SAC plus relabelling, nothing else
-    a, b = OmegaConf.to_container(nodemo.algo), OmegaConf.to_container(sac.algo)
-    a["rewards"]["scheme"] = b["rewards"]["scheme"] = a["name"] = b["name"] = None
-    assert a == b and nodemo.buffer == sac.buffer
+    assert _algo_but(nodemo, "rewards.scheme", "name") == _algo_but(sac, "rewards.scheme", "name")
+    assert nodemo.buffer == sac.buffer
 
 
 def test_the_value_floor_extension_is_sac_demo_star_with_the_floor_on_both_demo_sets():
@@ -118,9 +124,8 @@ def test_the_value_floor_extension_is_sac_demo_star_with_the_floor_on_both_demo_
         assert run.algo.value_floor is True and star.algo.value_floor is False
         assert (run.demo.planner.goal_depth is not None) == fast
         assert OmegaConf.to_container(run.demo) == OmegaConf.to_container(star.demo)
-        a, b = OmegaConf.to_container(run.algo), OmegaConf.to_container(star.algo)
-        a["value_floor"] = b["value_floor"] = None
-        assert a == b and run.algo.rewards.scheme == "env"  # no bonus: the rewards stay the task's
+        assert _algo_but(run, "value_floor") == _algo_but(star, "value_floor")
+        assert run.algo.rewards.scheme == "env"  # no bonus: the rewards stay the task's
 
 
 def test_the_ceiling_intervention_is_fig_2s_sac_demo_with_targets_capped_at_the_success_reward():
@@ -128,9 +133,8 @@ def test_the_ceiling_intervention_is_fig_2s_sac_demo_with_targets_capped_at_the_
     ref = _compose("+experiment=ablation", "variant=sac_demo")
     assert run.algo.value_ceiling == run.task.success_reward == 100 and ref.algo.value_ceiling is None
     assert run.algo.pretrain_updates == 3000    # pre-training kept: the cap is the only change
-    a, b = OmegaConf.to_container(run.algo), OmegaConf.to_container(ref.algo)
-    a["value_ceiling"] = b["value_ceiling"] = None
-    assert a == b and OmegaConf.to_container(run.demo) == OmegaConf.to_container(ref.demo)
+    assert _algo_but(run, "value_ceiling") == _algo_but(ref, "value_ceiling")
+    assert OmegaConf.to_container(run.demo) == OmegaConf.to_container(ref.demo)
     assert run.buffer == ref.buffer
     assert run.hydra.sweep.dir == "multirun/pretrain_ceiling"
 
