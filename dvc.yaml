@@ -4,67 +4,62 @@ vars:
   - params.yaml
 stages:
   demos:
-    # The motion-planned demo set the experiments use. The out is the default, parameter-keyed
-    # path of conf/demo/planner.yaml (sacr2.demos.generate.default_demo_path), so a training run
-    # with demo=planner finds this file and reuses it instead of planning again.
-    cmd: python -m sacr2.demos task=reach demo=planner demo.count=${demo_count} progress=false
-    deps:
-      - sacr2/demos
-      - sacr2/envs.py
-      - tasks
-      - conf/demos.yaml
-    params:
-      - demo_count
-      - conf/demo/planner.yaml:
-          - seed
-          - keep_failures
-          - max_attempts
-          - planner
-      - conf/task/reach.yaml:
-          - id
-          - robot
-          - control_mode
-          - max_episode_steps
-          - target_radius
-          - target_low
-          - target_high
-    outs:
-      - outputs/demos/ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100_n${demo_count}_s0.h5:
-          cache: false
-      - outputs/demos/ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100_n${demo_count}_s0.json:
-          cache: false
+    # Each task's motion-planned demo set (params.yaml: tasks). The out is the default,
+    # parameter-keyed path of conf/demo/planner.yaml (sacr2.demos.generate.default_demo_path), so a
+    # training run with demo=planner finds this file and reuses it instead of planning again.
+    foreach: ${tasks}
+    do:
+      cmd: python -m sacr2.demos task=${key} demo=planner demo.count=${demo_count} progress=false
+      deps:
+        - sacr2/demos
+        - sacr2/envs.py
+        - tasks
+        - conf/demos.yaml
+      params:
+        - demo_count
+        - conf/demo/planner.yaml:
+            - seed
+            - keep_failures
+            - max_attempts
+            - planner
+        - conf/task/${key}.yaml:
+      outs:
+        - outputs/demos/${item}_n${demo_count}_s0.h5:
+            cache: false
+        - outputs/demos/${item}_n${demo_count}_s0.json:
+            cache: false
   train:
-    # One paper figure's sweep: every variant of conf/experiment/<item>.yaml over the seeds.
+    # One study's sweep: every variant of conf/experiment/<key>.yaml over the seeds, at the budget
+    # that experiment sets (the paper's, or pick's paper_x2); train_args may override it.
     foreach: ${experiments}
     do:
       cmd: >-
-        python -m sacr2 -m +experiment=${item} budget=${budget} seed=${seeds}
-        hydra/launcher=${launcher} hydra.sweep.dir=multirun/${item} logger.progress=false ${train_args}
+        python -m sacr2 -m +experiment=${key} seed=${seeds}
+        hydra/launcher=${launcher} hydra.sweep.dir=multirun/${key} logger.progress=false ${train_args}
       deps:
         - sacr2
         - tasks
         - conf
-        - outputs/demos/ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100_n${demo_count}_s0.h5
+        - outputs/demos/${item}_n${demo_count}_s0.h5
       params:
-        - budget
         - seeds
         - train_args
       outs:
-        - multirun/${item}:
+        - multirun/${key}:
             cache: false
   figures:
     foreach: ${experiments}
     do:
-      cmd: python -m sacr2.figures multirun/${item} --out docs/results --name ${item}
+      cmd: python -m sacr2.figures multirun/${key} --out docs/results --name ${key}
       deps:
         - sacr2/figures
-        - multirun/${item}
+        - multirun/${key}
       outs:
-        - docs/results/${item}.png:
+        - docs/results/${key}.png:
             cache: false
-        - docs/results/${item}_summary.md:
+        - docs/results/${key}_summary.md:
             cache: false
-        - docs/results/${item}_summary.csv:
+        - docs/results/${key}_summary.csv:
             cache: false
-        - docs/results/${item}_aggregate.csv:
+        - docs/results/${key}_aggregate.csv:
             cache: false

@@ -1,7 +1,17 @@
 # Parameters of the DVC pipeline (dvc.yaml); the training and demo parameters live in conf/.
-budget: paper               # conf/budget/: paper | smoke
+# Each experiment's budget is its own (conf/experiment/; pick's is paper_x2); train_args may override it.
 seeds: 0,1,2,3              # paper sec. 5: "each experiment is averaged over 4 runs"
 demo_count: 1000            # conf/demo/planner.yaml's count (the cache key of the demo file)
 launcher: local             # conf/hydra/launcher/: local (joblib) | slurm | submitit_local_cpu | ray_cluster
-train_args: ""             # extra overrides for every training run, e.g. logger.rollout_every=0
-experiments: [no_demos, sota, ablation, ablation_star]
+train_args: ""             # extra overrides for every training run, e.g. budget=smoke logger.rollout_every=0
+# task -> its demo file's stem in outputs/demos/ (sacr2.demos.generate.default_demo_path, less _n<count>_s0)
+tasks:
+  reach: &reach ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100
+  pick: &pick PickCube-v1_panda_T50
+# experiment (conf/experiment/) -> its task's demo set (a dep of its train stage)
+experiments:
+  no_demos: *reach
+  sota: *reach
+  ablation: *reach
+  ablation_star: *reach
+  pick: *pick

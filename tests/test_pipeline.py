@@ -6,9 +6,29 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
+from hydra import compose, initialize_config_dir
+
+from sacr2.demos.generate import default_demo_path
 
 ROOT = Path(__file__).resolve().parents[1]
 DVC = Path(sys.executable).with_name("dvc")
+PARAMS = yaml.safe_load((ROOT / "params.yaml").read_text())
+
+
+@pytest.mark.parametrize("task", sorted(PARAMS["tasks"]))
+def test_each_tasks_demo_stage_writes_the_file_its_training_runs_look_for(task):
+    """dvc.yaml's demos@<task> out and train@<experiment> dep are params.yaml's stem; a training run
+    with demo=planner reads default_demo_path, so the two must agree or dvc plans a file nobody reads."""
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("config", overrides=[f"task={task}", "algo=sac_demo", "demo=planner",
+                                           f"demo.count={PARAMS['demo_count']}"])
+    assert default_demo_path(cfg.demo, cfg.task).name == f"{PARAMS['tasks'][task]}_n{PARAMS['demo_count']}_s0.h5"
+
+
+def test_every_experiment_trains_on_a_task_the_pipeline_plans_demos_for():
+    assert set(PARAMS["experiments"].values()) <= set(PARAMS["tasks"].values())
+    assert all((ROOT / "conf" / "experiment" / f"{e}.yaml").is_file() for e in PARAMS["experiments"])
 
 
 @pytest.mark.skipif(not DVC.exists(), reason="dvc is not installed (pip install -e '.[pipeline]')")
@@ -19,9 +39,11 @@ def test_dvc_repro_at_smoke_budget(tmp_path):
         if (ROOT / f).is_file() and not f.startswith(("outputs/", "multirun/")):
             (tmp_path / f).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(ROOT / f, tmp_path / f)
-    (tmp_path / "params.yaml").write_text(
-        "budget: smoke\nseeds: 0,1\ndemo_count: 30\nlauncher: local\n"
-        "train_args: logger.rollout_every=0 budget.updates=60 demo.count=30\nexperiments: [no_demos, sota]\n")
+    reach = PARAMS["tasks"]["reach"]
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump({
+        "seeds": "0,1", "demo_count": 30, "launcher": "local",
+        "train_args": "budget=smoke logger.rollout_every=0 budget.updates=60 demo.count=30",
+        "tasks": {"reach": reach}, "experiments": {"no_demos": reach, "sota": reach}}))
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ['PATH']}", "PYTHONPATH": str(tmp_path)}
     subprocess.run([DVC, "init", "--no-scm", "-q"], cwd=tmp_path, env=env, check=True)
     proc = subprocess.run([DVC, "repro"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
