@@ -8,7 +8,8 @@ train_args: ""             # extra overrides for every training run, e.g. budget
 tasks:
   reach: &reach ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100
   pick: &pick PickCube-v1_panda_T50
-# experiment (conf/experiment/) -> its task's demo set (a dep of its train stage)
+# experiment (any of conf/experiment/) -> its task's demo set (a dep of its train stage); the paper's
+# four and pick by default
 experiments:
   no_demos: *reach
   sota: *reach
