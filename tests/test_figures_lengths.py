@@ -76,6 +76,17 @@ def test_summary_reports_the_final_success_length(variant):
     assert "| 11.0 ± 1.0 |" in summary_markdown(summary_table([variant], window=4), window=4)
 
 
+def test_summary_leaves_a_seed_without_a_final_success_out_of_the_success_length(tmp_path):
+    write(tmp_path / "s0", 0, SEED0)
+    write(tmp_path / "s1", 1, SEED1)
+    write(tmp_path / "s2", 2, [(1, 7), (0, 100), (0, 100), (0, 100), (0, 100)])   # none in its last 4
+    (v,) = group_runs(load_runs([tmp_path]))
+    t = summary_table([v], window=4)
+    # seeds 0 and 1 as above (12 and 10); seed 2 has no length, so not 0 or a NaN mean: 11 ± 1 over 2 of 3.
+    assert t.iloc[0].final_success_length_mean == pytest.approx(11.0) and t.iloc[0].final_success_length_n == 2
+    assert "| 11.0 ± 1.0 (2/3) |" in summary_markdown(t, window=4)
+
+
 def test_a_record_older_than_a_config_key_reads_as_its_old_default(tmp_path):
     """Records of the default planner from before goal_depth / goal_samples existed are one variant
     with the runs made since, which carry the defaults (null, 1) explicitly."""

@@ -98,9 +98,11 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
         s_mean, s_se = mean_se(reached) if len(reached) else (float("nan"), float("nan"))
         f_mean, f_se = mean_se(finals)
         l_mean, l_se = mean_se([final_length(r, window) for r in v.runs])    # NaN if any run lacks lengths
-        sl_mean, sl_se = mean_se([final_success_length(r, window) for r in v.runs])
         after = [a for a in (after_solving(r, window, threshold) for r in v.runs) if a is not None]
         nan2 = (float("nan"), float("nan"))
+        # A seed with no success in its last window has no success length: over the seeds that have one.
+        slengths = [x for x in (final_success_length(r, window) for r in v.runs) if not math.isnan(x)]
+        sl_mean, sl_se = mean_se(slengths) if slengths else nan2
         low_mean, low_se = mean_se([a[0] for a in after]) if after else nan2
         below_mean, below_se = mean_se([a[1] for a in after]) if after else nan2
         rows.append({
@@ -115,6 +117,7 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
             "final_length_se": float(l_se),
             "final_success_length_mean": float(sl_mean),
             "final_success_length_se": float(sl_se),
+            "final_success_length_n": len(slengths),
             f"low_after_{pct}_mean": float(low_mean),
             f"low_after_{pct}_se": float(low_se),
             f"below_after_{pct}_mean": float(below_mean),
@@ -151,6 +154,8 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
         final = _pm(r["final_success_mean"], r["final_success_se"], ".3f")
         length = _pm(r["final_length_mean"], r["final_length_se"], ".1f")
         slength = _pm(r["final_success_length_mean"], r["final_success_length_se"], ".1f")
+        if 0 < r["final_success_length_n"] < r["n_seeds"]:
+            slength += f" ({r['final_success_length_n']}/{r['n_seeds']})"
         low = _pm(r[f"low_after_{pct}_mean"], r[f"low_after_{pct}_se"], ".2f")
         below = _pm(r[f"below_after_{pct}_mean"], r[f"below_after_{pct}_se"], ".2f")
         lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} "
@@ -161,7 +166,8 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
         f"reached {pct}%. *Env steps to {pct}%*: mean ± s.e. over the seeds that reached it (how many in "
         f"brackets). *Final success*: mean of the last {window} episodes, mean ± s.e. over seeds; "
         f"*final episode length*: their mean length in env steps, likewise; *final success length*: the "
-        f"median length of the successful ones among them, likewise. *Lowest after {pct}%*, *episodes "
+        f"median length of the successful ones among them, likewise, over the seeds with a success there "
+        f"(how many in brackets, if not all). *Lowest after {pct}%*, *episodes "
         f"below {pct}% after*: from a seed's first full window at {pct}% on, its lowest rate and the share "
         f"of its episodes under {pct}%, mean ± s.e. over the seeds that reached it.",
         "",
