@@ -150,8 +150,9 @@ def test_stability_after_solving(abc):
     assert t.low_after_90_mean == pytest.approx(0.375) and t.low_after_90_se == pytest.approx(0.375)
     assert t.below_after_90_mean == pytest.approx(17 / 30) and t.below_after_90_se == pytest.approx(7 / 30)
     md = F.summary_markdown(F.summary_table([v], 4, 0.9), 4, 0.9)
-    # (0.375 is exact; its s.e., 0.75 / sqrt(2) / sqrt(2), rounds just under)
-    assert "| 83.3 ± 16.7 | — | 0.38 ± 0.37 | 0.57 ± 0.23 |" in md
+    # (0.375 is exact; its s.e., 0.75 / sqrt(2) / sqrt(2), rounds just under.) Only A has a success in
+    # its last window (B slid to 0, C never succeeded), so the success length is A's alone: 100, 1 of 3.
+    assert "| 83.3 ± 16.7 | 100.0 (1/3) | 0.38 ± 0.37 | 0.57 ± 0.23 |" in md
 
 
 def test_a_lucky_first_episode_is_not_solved(tmp_path):
