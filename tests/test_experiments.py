@@ -16,14 +16,10 @@ def _compose(*overrides):
 
 def _algo_but(cfg, *keys):
     """cfg.algo as a plain dict with the dotted ``keys`` blanked: what two variants share apart from them."""
-    algo = OmegaConf.to_container(cfg.algo)
+    algo = OmegaConf.create(OmegaConf.to_container(cfg.algo))    # a copy out of the composed config's struct mode
     for key in keys:
-        *path, last = key.split(".")
-        node = algo
-        for part in path:
-            node = node[part]
-        node[last] = None
-    return algo
+        OmegaConf.update(algo, key, None)
+    return OmegaConf.to_container(algo)
 
 
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
