@@ -8,5 +8,5 @@ defaults:
   - override /algo: sac_demo
 
 algo:
-  value_ceiling: 100.0      # = task.success_reward (conf/task/reach.yaml); a literal, so that the
+  value_ceiling: 100.0      # = task.success_reward (conf/task/reach.yaml, pick.yaml); a literal, so that the
                             # saved config, and the records drawn from it, hold the number
