@@ -48,12 +48,15 @@ stages:
         - multirun/${key}:
             cache: false
   figures:
-    foreach: ${experiments}
+    # The README's figures from the pipeline's own runs (params.yaml: figures), at the paths and in
+    # the panels of the committed ones. A paper figure picks its variants by config from every
+    # experiment's runs, so each depends on all of multirun/ (train@* writes inside it).
+    foreach: ${figures}
     do:
-      cmd: python -m sacr2.figures multirun/${key} --out docs/results --name ${key}
+      cmd: python -m sacr2.figures ${item} --out docs/results
       deps:
         - sacr2/figures
-        - multirun/${key}
+        - multirun
       outs:
         - docs/results/${key}.png:
             cache: false

@@ -16,3 +16,13 @@ experiments:
   ablation: *reach
   ablation_star: *reach
   pick: *pick
+# figure -> what python -m sacr2.figures draws it from, as docs/results' committed figures are drawn
+# from the records in docs/results/runs (README, docs/results.md): the paper figures by name (--figure,
+# selected by config from every run, so fig. 2 takes its SAC+Demo* from sota's runs), no_demos as one
+# panel of its runs (--name). Each writes docs/results/<figure>.png and its tables.
+figures:
+  no_demos: multirun/no_demos --name no_demos
+  sota: multirun --figure sota
+  ablation: multirun --figure ablation
+  ablation_star: multirun --figure ablation_star
+  pick: multirun --figure pick

@@ -288,6 +288,18 @@ def test_paper_figures_leave_out_the_horizon_studys_runs(tmp_path):
     assert picked("ablation_star", 0) == {"SAC+Demo*": "star"}
 
 
+def test_paper_figures_draw_runs_at_any_budget_and_name_the_pretraining_counts(tmp_path):
+    """budget=smoke shrinks the 200 initial demos to 20; the budget is free, so its SAC+Demo is still
+    fig. 2's (the DVC pipeline's smoke run draws it), while 10000 updates on 800 demos is not."""
+    for name, ov in {"smoke": ["algo=sac_demo", "budget=smoke"],
+                     "pre10k": ["variant=sac_demo_pretrain_10k_800"]}.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A)
+    panel = paper.FIGURES["ablation"].panels[3]
+    assert panel.title == "Pre-training"
+    assert {n: v.runs[0].path.name for n, v in paper.select(variants_of(tmp_path), panel)} == {
+        "SAC+Demo": "smoke", "SAC+Demo, 10000 updates on 800 demos": "pre10k"}
+
+
 def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
     runs = {
         "sac": ["algo=sac", "task=pick"], "sac_demo": ["algo=sac_demo", "task=pick"],

@@ -10,6 +10,7 @@ import yaml
 from hydra import compose, initialize_config_dir
 
 from sacr2.demos.generate import default_demo_path
+from sacr2.figures.__main__ import parse_args as figures_args
 
 ROOT = Path(__file__).resolve().parents[1]
 DVC = Path(sys.executable).with_name("dvc")
@@ -31,6 +32,16 @@ def test_every_experiment_trains_on_a_task_the_pipeline_plans_demos_for():
     assert all((ROOT / "conf" / "experiment" / f"{e}.yaml").is_file() for e in PARAMS["experiments"])
 
 
+@pytest.mark.parametrize("figure", sorted(PARAMS["figures"]))
+def test_each_figure_stage_writes_the_files_it_declares_from_the_pipelines_runs(figure):
+    """figures@<figure>'s outs are docs/results/<figure>.*: sacr2.figures must write that stem
+    (--figure <figure> or --name <figure>) from runs the pipeline's train stages make."""
+    args = figures_args(PARAMS["figures"][figure].split())
+    assert (args.figure == [figure]) if args.paper else (args.name == figure)
+    for path in args.runs:
+        assert path == "multirun" or path.removeprefix("multirun/") in PARAMS["experiments"]
+
+
 @pytest.mark.skipif(not DVC.exists(), reason="dvc is not installed (pip install -e '.[pipeline]')")
 def test_dvc_repro_at_smoke_budget(tmp_path):
     files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, capture_output=True,
@@ -43,7 +54,8 @@ def test_dvc_repro_at_smoke_budget(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump({
         "seeds": "0,1", "demo_count": 30, "launcher": "local",
         "train_args": "budget=smoke logger.rollout_every=0 budget.updates=60 demo.count=30",
-        "tasks": {"reach": reach}, "experiments": {"no_demos": reach, "sota": reach}}))
+        "tasks": {"reach": reach}, "experiments": {"no_demos": reach, "sota": reach},
+        "figures": {f: PARAMS["figures"][f] for f in ("no_demos", "sota")}}))
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ['PATH']}", "PYTHONPATH": str(tmp_path)}
     subprocess.run([DVC, "init", "--no-scm", "-q"], cwd=tmp_path, env=env, check=True)
     proc = subprocess.run([DVC, "repro"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
@@ -56,7 +68,10 @@ def test_dvc_repro_at_smoke_budget(tmp_path):
                 assert (tmp_path / "multirun" / exp / f"{v}_s{seed}" / "metrics.csv").is_file()
         png = tmp_path / "docs" / "results" / f"{exp}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert "sacr2" in (tmp_path / "docs" / "results" / f"{exp}_summary.md").read_text()
+    # no_demos is one panel of its variants, fig. 3 the paper's panel with its members' names
+    assert "sacr2" in (tmp_path / "docs" / "results" / "no_demos_summary.md").read_text()
+    sota = (tmp_path / "docs" / "results" / "sota_summary.md").read_text()
+    assert "SAC+Demo* vs SACR2* (paper fig. 3)" in sota and "| SACR2*, b = 5 |" in sota
     # nothing changed: a second repro runs no stage
     again = subprocess.run([DVC, "repro"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert again.returncode == 0 and "didn't change" in again.stdout + again.stderr

@@ -48,9 +48,11 @@ def _positive(v) -> bool:
 # The paper's task, the reach (tasks/reach.py); the pick (task=pick) has a figure of its own.
 REACH = {"task.id": "ReachTarget-v1"}
 PICK = {"task.id": "PickCube-v1"}
-# SAC+Demo (paper sec. 5): demos in one buffer, PER, 3000 pre-training updates on 200 demos.
+# SAC+Demo (paper sec. 5): demos in one buffer, PER, 3000 pre-training updates on 200 demos. The
+# 200 is not matched: budget=smoke shrinks it (to 20), and the budget is free; the pre-training
+# ablations, which set other counts, name theirs.
 SAC_DEMO = {**REACH, "demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
-            "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "demo.initial": 200, "algo.reset_to_demo": 0.0,
+            "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "algo.reset_to_demo": 0.0,
             "algo.nstep.enabled": False, "algo.bc.enabled": False,
             "algo.value_floor": _off,  # the extension's value floor
             "algo.value_ceiling": _unset}  # the fig. 2 intervention's ceiling (docs/results.md)
