@@ -508,6 +508,10 @@ def test_cli_figure_draws_only_the_named_paper_figures(tmp_path, capsys):
         "ablation.png", "ablation_aggregate.csv", "ablation_summary.csv", "ablation_summary.md"]
     assert "SAC+Demo +L_n +L_BC" in (tmp_path / "out" / "ablation_summary.md").read_text()
     capsys.readouterr()
+    # a figure asked for by name that none of the runs belongs to is an error, not a silent skip
+    assert figures_main(args + ["--figure", "ablation", "--figure", "pick", "--out", str(tmp_path / "out2")]) == 2
+    assert (tmp_path / "out2" / "ablation.png").is_file()
+    assert "error: --figure pick: no run under" in capsys.readouterr().err
     with pytest.raises(SystemExit) as e:
         figures_main(args + ["--figure", "fig2"])
     assert e.value.code == 2

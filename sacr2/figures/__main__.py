@@ -67,6 +67,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         variants = group_runs(runs, group_by)
         out = Path(args.out)
         written: list[Path] = []
+        undrawn: list[str] = []
         if args.paper:
             from . import paper
 
@@ -75,6 +76,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                                         points=args.points, reps=args.reps, note=note)
                 if res is not None:
                     written += list(res.files.values())
+                elif args.figure:  # named, not "what the runs allow": its absence is the user's to know
+                    undrawn.append(name)
         else:
             title = args.title or " ".join(common_overrides(variants)) or None
             curves = [variant_curve(v, args.window, args.points) for v in variants]
@@ -101,6 +104,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{v.label}: {len(v)} seed(s) ({', '.join(map(str, v.seeds))})")
     for p in written:
         print(f"wrote {p}")
+    if undrawn:
+        print(f"error: --figure {', '.join(undrawn)}: no run under {', '.join(args.runs)} is one of its variants",
+              file=sys.stderr)
+        return 2
     return 0
 
 
