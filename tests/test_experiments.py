@@ -135,6 +135,14 @@ def test_the_ceiling_intervention_is_fig_2s_sac_demo_with_targets_capped_at_the_
     assert run.hydra.sweep.dir == "multirun/pretrain_ceiling"
 
 
+@pytest.mark.parametrize("capped, ref", [("sac_demo_ceiling", "sac_demo"), ("sacr2_star_b1_ceiling", "sacr2_star_b1")])
+def test_the_pick_studys_ceilings_cap_its_variants_at_the_picks_success_reward_and_change_nothing_else(capped, ref):
+    run, base = (_compose("+experiment=pick", f"variant={v}") for v in (capped, ref))
+    assert run.algo.value_ceiling == run.task.success_reward == 100 and base.algo.value_ceiling is None
+    assert _algo_but(run, "value_ceiling") == _algo_but(base, "value_ceiling")
+    assert (run.task, run.demo, run.buffer, run.budget) == (base.task, base.demo, base.buffer, base.budget)
+
+
 def test_smoke_budget_shrinks_a_variants_demo_set():
     cfg = _compose("variant=sac_demo_pretrain_20k_2000", "budget=smoke")
     assert (cfg.demo.count, cfg.demo.initial) == (60, 20)

@@ -308,6 +308,7 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
         "r2star_b1": ["algo=sacr2_star", "algo.rewards.bonus=1", "task=pick"],
         "r2star_b05": ["algo=sacr2_star", "algo.rewards.bonus=0.5", "task=pick"],
         "ceiling": ["variant=sac_demo_ceiling", "task=pick"],
+        "r2star_ceiling": ["variant=sacr2_star_b1_ceiling", "task=pick"],
         # not the study's: another bonus or ceiling, no relabelling, and the reach's runs
         "r2star_b5": ["algo=sacr2_star", "algo.rewards.bonus=5", "task=pick"],
         "ceiling_50": ["variant=sac_demo_ceiling", "algo.value_ceiling=50", "task=pick"],
@@ -323,7 +324,8 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
         assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
             "SAC": "sac", "SAC+Demo": "sac_demo", "SAC+Demo, Q targets <= 100": "ceiling",
             "SAC+Demo*": "star", "SACR2, b = 1": "r2_b1",
-            "SACR2*, b = 1": "r2star_b1", "SACR2*, b = 0.5": "r2star_b05"}
+            "SACR2*, b = 1": "r2star_b1", "SACR2*, b = 0.5": "r2star_b05",
+            "SACR2*, b = 1, Q targets <= 100": "r2star_ceiling"}
     assert "pick" not in paper.PAPER_FIGURES  # --paper draws the paper's own figures, on the reach
 
 
