@@ -65,6 +65,9 @@ DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner
 # The paper's own figures draw the default demos with N their mean length (paper sec. 4), so that
 # drawn from every record (the notebook's default) they leave out the horizon study's runs.
 PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
+# The interventions' cap on the critic's targets: the success reward, the most a return can pay
+# (conf/variant/*_ceiling.yaml); not in the paper.
+CAPPED = {"algo.value_ceiling": 100.0}
 NO_DEMO = {**REACH, "demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off, "algo.value_ceiling": _unset}
 NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
@@ -156,12 +159,12 @@ def _pick_members() -> tuple[Member, ...]:
     sacr2 = {**PAPER_DEMOS, **PICK, "algo.rewards.relabel": True}
     return (Member("SAC", {**NO_DEMO, **PICK, "algo.rewards.scheme": "env"}),
             Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS, **PICK}),
-            Member("SAC+Demo, Q targets <= 100", {**SAC_DEMO, **PAPER_DEMOS, **PICK, "algo.value_ceiling": 100.0}),
+            Member("SAC+Demo, Q targets <= 100", {**SAC_DEMO, **PAPER_DEMOS, **PICK, **CAPPED}),
             Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}),
             Member("SACR2, b = 1", {**SACR2, **sacr2, "algo.rewards.bonus": 1.0}),
             *(Member(f"SACR2*, b = {b:g}", {**SACR2_STAR, **sacr2, "algo.rewards.bonus": b}) for b in (1.0, 0.5)),
             Member("SACR2*, b = 1, Q targets <= 100",
-                   {**SACR2_STAR, **sacr2, "algo.rewards.bonus": 1.0, "algo.value_ceiling": 100.0}))
+                   {**SACR2_STAR, **sacr2, "algo.rewards.bonus": 1.0, **CAPPED}))
 
 
 def _with_lengths(panels: list[Panel], where: str) -> list[Panel]:
@@ -197,7 +200,7 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                     Member("SAC+Demo, no pre-training", {**SAC_DEMO, **PAPER_DEMOS, "algo.pretrain_updates": 0}),
                     Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS}),
                     Member("SAC+Demo, Q targets <= 100",
-                           {**SAC_DEMO, **PAPER_DEMOS, "algo.value_ceiling": 100.0})))], "default demos"))),
+                           {**SAC_DEMO, **PAPER_DEMOS, **CAPPED})))], "default demos"))),
     # Not a paper figure: the paper's question on a second task (+experiment=pick, README).
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
