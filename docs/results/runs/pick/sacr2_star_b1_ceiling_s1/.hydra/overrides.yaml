@@ -1,0 +1,5 @@
+- variant=sacr2_star_b1_ceiling
+- seed=1
+- +experiment=pick
+- algo.compile=True
+- logger.rollout_every=2000
