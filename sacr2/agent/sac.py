@@ -190,7 +190,9 @@ class SACAgent(torch.nn.Module):
             if cfg.value_floor:
                 y1 = L.value_floor(y1, batch["mc_return"])
                 yn = L.value_floor(yn, batch["mc_return"]) if yn is not None else None
+            capped = None
             if cfg.value_ceiling is not None:
+                capped = (y1 > cfg.value_ceiling).float().mean()  # how often the cap binds (docs/pick.md)
                 y1 = L.value_ceiling(y1, cfg.value_ceiling)
                 yn = L.value_ceiling(yn, cfg.value_ceiling) if yn is not None else None
 
@@ -239,6 +241,8 @@ class SACAgent(torch.nn.Module):
             }
             if ln is not None:
                 metrics["loss/critic_nstep"] = ln.detach()
+            if capped is not None:
+                metrics["q/target_capped"] = capped
             if l_bc is not None:
                 metrics["loss/bc"] = l_bc.detach()
         return UpdateResult(metrics, td_error, actor_term)
@@ -317,7 +321,9 @@ class CompiledUpdate:
             if floor:
                 y1 = L.value_floor(y1, batch["mc_return"])
                 yn = L.value_floor(yn, batch["mc_return"]) if nstep else None
+            capped = None
             if ceiling is not None:
+                capped = (y1 > ceiling).float().mean()
                 y1 = L.value_ceiling(y1, ceiling)
                 yn = L.value_ceiling(yn, ceiling) if nstep else None
 
@@ -364,6 +370,8 @@ class CompiledUpdate:
                 metrics["loss/critic_nstep"] = aux["ln"]
             if bc:
                 metrics["loss/bc"] = out["l_bc"]
+            if capped is not None:
+                metrics["q/target_capped"] = capped
             return metrics, (q - y1).abs().mean(0), actor_term
 
         return torch.compile(update, fullgraph=True, dynamic=False)

@@ -23,8 +23,9 @@ from .runs import FiguresError, find_run_dirs, one_line_errors
 
 RECORDING = "run.rrd"
 RECORD = "scalars.csv.xz"      # a result record's copy of the scalars in KEPT
-# what a record keeps: the critics' values and what sets the soft bonus (docs/results.md, fig. 2)
-KEPT = ("q/mean", "q/target_mean", "alpha", "policy/entropy")
+# what a record keeps: the critics' values and what sets the soft bonus (docs/results.md, fig. 2),
+# and, under algo.value_ceiling, the share of 1-step targets the cap lowered (docs/pick.md)
+KEPT = ("q/mean", "q/target_mean", "alpha", "policy/entropy", "q/target_capped")
 
 
 def read_scalars(rrd: str | Path, names: Sequence[str], missing_ok: bool = False) -> dict[str, pd.DataFrame]:

@@ -39,12 +39,17 @@ def test_critic_losses_match_reference(nstep, floor, ceiling):
             yn = torch.where(g > yn, g, yn) if nstep else yn
         if ceiling is not None:  # y <- min(y, c): the batch has targets on both sides of c
             assert (y1 > ceiling).any() and (y1 < ceiling).any()
+            capped = float((y1 > ceiling).sum()) / n
             y1 = torch.where(y1 > ceiling, torch.full_like(y1, ceiling), y1)
             yn = torch.where(yn > ceiling, torch.full_like(yn, ceiling), yn) if nstep else yn
         q = critic_ref(before.critic, batch["obs"], batch["action"])
         l1 = sum((batch["weight"] * (q[e] - y1) ** 2).mean() for e in range(2))
     assert float(result.metrics["loss/critic_1step"]) == pytest.approx(float(l1), rel=1e-5)
     assert torch.allclose(result.td_error, (q - y1).abs().mean(0), atol=1e-5)
+    if ceiling is not None:  # the share of 1-step targets the cap lowered
+        assert 0 < capped < 1 and float(result.metrics["q/target_capped"]) == pytest.approx(capped)
+    else:
+        assert "q/target_capped" not in result.metrics
     if nstep:
         ln = sum((batch["weight"] * (q[e] - yn) ** 2).mean() for e in range(2))
         assert float(result.metrics["loss/critic_nstep"]) == pytest.approx(float(ln), rel=1e-5)
