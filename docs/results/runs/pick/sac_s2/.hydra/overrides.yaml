@@ -1,0 +1,5 @@
+- variant=sac
+- seed=2
+- +experiment=pick
+- algo.compile=True
+- logger.rollout_every=2000
