@@ -1,0 +1,5 @@
+- variant=sacr2_b1
+- seed=3
+- +experiment=pick
+- algo.compile=True
+- logger.rollout_every=2000
