@@ -1,0 +1,5 @@
+- variant=sac
+- seed=3
+- +experiment=pick
+- algo.compile=True
+- logger.rollout_every=2000
