@@ -25,7 +25,7 @@ def _algo_but(cfg, *keys):
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
 HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast",  # docs/horizon.md
                  "value_floor", "value_floor_fast"}
-SECOND_TASK = {"pick"}
+SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
 
 
@@ -48,6 +48,16 @@ def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
     assert not runs["sacr2_b1"].algo.bc.enabled and runs["sacr2_star_b1"].algo.bc.enabled
     # SACR2 at b = 1 differs from the paper's SACR2 only in the bonus
     assert _algo_but(runs["sacr2_b1"], "rewards.bonus") == _algo_but(_v("sacr2"), "rewards.bonus")
+
+
+def test_pick_floor_is_the_picks_sac_demo_star_with_the_value_floor_and_nothing_else():
+    floor = _compose("+experiment=pick_floor", "variant=sac_demo_star_floor")
+    star = _compose("+experiment=pick", "variant=sac_demo_star")
+    assert floor.algo.value_floor is True and star.algo.value_floor is False
+    assert _algo_but(floor, "value_floor") == _algo_but(star, "value_floor")
+    for group in ("task", "budget", "demo", "buffer"):
+        assert floor[group] == star[group], group
+    assert floor.hydra.sweep.dir == "multirun/pick_floor"
 
 
 def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default_ones():

@@ -155,12 +155,15 @@ def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
     SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace; and
     SAC+Demo and SACR2* (b = 1) with their critic targets capped at the pick's success reward: the
-    tests of whether a runaway critic is why they do not learn the grasp, or learn it late (docs/pick.md)."""
+    tests of whether a runaway critic is why they do not learn the grasp, or learn it late (docs/pick.md);
+    and SAC+Demo* with the value floor (+experiment=pick_floor), whether the extension transfers."""
     sacr2 = {**PAPER_DEMOS, **PICK, "algo.rewards.relabel": True}
     return (Member("SAC", {**NO_DEMO, **PICK, "algo.rewards.scheme": "env"}),
             Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS, **PICK}),
             Member("SAC+Demo, Q targets <= 100", {**SAC_DEMO, **PAPER_DEMOS, **PICK, **CAPPED}),
             Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}),
+            Member("SAC+Demo*, value floor (extension)",
+                   {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK, "algo.value_floor": True}),
             Member("SACR2, b = 1", {**SACR2, **sacr2, "algo.rewards.bonus": 1.0}),
             *(Member(f"SACR2*, b = {b:g}", {**SACR2_STAR, **sacr2, "algo.rewards.bonus": b}) for b in (1.0, 0.5)),
             Member("SACR2*, b = 1, Q targets <= 100",
