@@ -19,6 +19,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2.config import ConfigError, config_keys, validate
+from sacr2.config_upgrade import upgrade
 from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
     restore_hydra
 
@@ -84,7 +85,7 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
     config = path / ".hydra" / "config.yaml"
     if not (config.is_file() and (path / CHECKPOINT).is_file()):
         raise CheckpointError(f"resume={run_dir}: no run there (expected .hydra/config.yaml and {CHECKPOINT})")
-    saved = OmegaConf.load(config)
+    saved = OmegaConf.create(upgrade(OmegaConf.load(config)))  # a folder made before some keys existed
     cfg = resume_config(saved, list(overrides), run_dir)
     validate(cfg)
     with hold_run_folder(path):

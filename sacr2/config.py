@@ -37,6 +37,8 @@ NON_NEGATIVE = (lambda v: _number(v) and v >= 0, "a number >= 0")
 UNIT = (lambda v: _number(v) and 0 <= v <= 1, "a number in [0, 1]")
 OPEN_UNIT = (lambda v: _number(v) and 0 < v <= 1, "a number in (0, 1]")
 BOOL = (lambda v: isinstance(v, bool), "true or false")
+HIDDEN = (lambda v: isinstance(v, (list, tuple)) and len(v) > 0 and all(_int(h) and h > 0 for h in v),
+          "a non-empty list of positive layer widths")
 
 
 def one_of(*choices: str) -> tuple[Callable[[Any], bool], str]:
@@ -59,6 +61,14 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "algo.init_alpha": POSITIVE,
     "algo.batch_size": POSITIVE_INT,
     "algo.env_steps_per_update": POSITIVE_INT,
+    "algo.updates_per_round": POSITIVE_INT,
+    "algo.actor_hidden": HIDDEN,
+    "algo.critic_hidden": HIDDEN,
+    "algo.critics": POSITIVE_INT,
+    "algo.layer_norm": BOOL,
+    "algo.target_subset": (lambda v: v is None or (_int(v) and v > 0), "null or a positive integer"),
+    "algo.actor_q": one_of("min", "mean"),
+    "algo.entropy_backup": BOOL,
     "algo.random_steps": NON_NEGATIVE_INT,
     "algo.pretrain_updates": NON_NEGATIVE_INT,
     "algo.l2": NON_NEGATIVE,
@@ -166,6 +176,9 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         present, value = _get(cfg, key)
         if present and not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid: expected {allowed}")
+    subset = cfg.algo.get("target_subset")
+    if subset is not None and subset > cfg.algo.critics:
+        raise ConfigError(f"algo.target_subset={subset} is invalid: expected at most algo.critics={cfg.algo.critics}")
     if cfg.buffer.kind == "two":
         frac = cfg.buffer.demo_fraction
         if not UNIT[0](frac):

@@ -115,7 +115,9 @@ def load_run(run_dir: Path) -> tuple[dict[str, Any], DictConfig]:
     if not path.is_file():
         raise CheckpointError(f"{run_dir}: no checkpoint there (expected {CHECKPOINT}); nothing to evaluate")
     state = load_checkpoint(path)
-    return state, OmegaConf.create(state["config"])
+    from sacr2.config_upgrade import upgrade
+
+    return state, OmegaConf.create(upgrade(state["config"]))  # a checkpoint made before some keys existed
 
 
 def build_agent(state: dict[str, Any], cfg: DictConfig, env, device: str):

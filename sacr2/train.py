@@ -47,16 +47,19 @@ class DivergedError(RuntimeError):
 
 
 def agent_config(algo: DictConfig, actor_term: bool, updates: int = 0) -> SACConfig:
-    """The agent's settings from ``algo``; ``updates`` (the run's) decides ``algo.compile=auto``."""
+    """The agent's settings from ``algo`` (a config of today's keys: ``sacr2.config_upgrade``
+    reads older ones); ``updates`` (the run's) decides ``algo.compile=auto``."""
     return SACConfig(
         gamma=algo.gamma, tau=algo.tau, lr_actor=algo.lr_actor, lr_critic=algo.lr_critic,
-        lr_alpha=algo.lr_alpha, hidden=list(algo.hidden), init_alpha=algo.init_alpha,
-        target_entropy=algo.target_entropy, l2=algo.l2,
+        lr_alpha=algo.lr_alpha, actor_hidden=list(algo.actor_hidden), critic_hidden=list(algo.critic_hidden),
+        init_alpha=algo.init_alpha, target_entropy=algo.target_entropy, l2=algo.l2,
         nstep=algo.nstep.enabled, nstep_weight=algo.nstep.weight,
         bc=algo.bc.enabled, bc_weight=algo.bc.weight, q_filter=algo.bc.q_filter,
         actor_term=actor_term, compile=choose_compile(algo.compile, updates)[0],
-        value_floor=algo.get("value_floor", False),  # absent from configs saved before it existed
-        value_ceiling=None if algo.get("value_ceiling") is None else float(algo.value_ceiling),  # likewise
+        value_floor=algo.value_floor,
+        value_ceiling=None if algo.value_ceiling is None else float(algo.value_ceiling),
+        critics=algo.critics, layer_norm=algo.layer_norm, target_subset=algo.target_subset,
+        actor_q=algo.actor_q, entropy_backup=algo.entropy_backup,
     )
 
 
@@ -328,7 +331,8 @@ class Trainer:
 
     def _run_phases(self, bar) -> None:
         cfg, count = self.cfg, self.count
-        k = cfg.algo.env_steps_per_update
+        # a round: k env steps, then u updates (update-to-data ratio u / k; paper sec. 5: k = 2, u = 1)
+        k, u = cfg.algo.env_steps_per_update, cfg.algo.updates_per_round
         if not count.demos_loaded:
             for demo in self.feeder.initial():
                 self._store(demo)
@@ -347,9 +351,9 @@ class Trainer:
             self._online_updates(bar, count.owed_updates)  # an extended budget: what the old one cut off
         while count.online_updates < self.online_updates:
             self._env_step(random=False)
-            due = (count.online_steps + n) // k - count.online_steps // k
+            due = u * ((count.online_steps + n) // k - count.online_steps // k)
             count.online_steps += n
-            self._online_updates(bar, due)  # paper sec. 5: one update per k env steps, whatever n
+            self._online_updates(bar, due)  # u updates per k env steps, whatever n
             self._maybe_checkpoint()
 
     def _online_updates(self, bar, due: int) -> None:

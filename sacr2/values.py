@@ -19,7 +19,7 @@ import torch
 def critic_values(agent, obs: np.ndarray, action: np.ndarray) -> np.ndarray:
     """min_i Q_i(s_t, a_t) for each step: the smaller of the twin critics, as SAC's targets use it."""
     device = next(agent.critic.parameters()).device
-    q = agent.critic.fused(torch.as_tensor(obs, device=device), torch.as_tensor(action, device=device))
+    q = agent.critic(torch.as_tensor(obs, device=device), torch.as_tensor(action, device=device))
     return q.min(0).values.cpu().numpy().astype(np.float64)
 
 

@@ -31,7 +31,7 @@ def test_slope_is_the_change_per_step_farther_from_the_end():
 
 def test_critic_values_are_the_smaller_of_the_twin_critics_at_the_actions_taken():
     torch.manual_seed(0)
-    agent = SACAgent(4, 2, SACConfig(hidden=[8, 8]))
+    agent = SACAgent(4, 2, SACConfig(actor_hidden=[8, 8], critic_hidden=[8, 8]))
     obs, action = np.random.default_rng(0).normal(size=(6, 4)).astype(np.float32), np.zeros((6, 2), np.float32)
     with torch.no_grad():
         each = agent.critic(torch.from_numpy(obs), torch.from_numpy(action))  # plain forward: [2, 6]

@@ -11,11 +11,13 @@ algo:
   lr_actor: 3.0e-4          # Haarnoja et al. 2018b
   lr_critic: 3.0e-4
   lr_alpha: 3.0e-4
-  hidden: [256, 256]        # Haarnoja et al. 2018b
+  actor_hidden: [256, 256]  # Haarnoja et al. 2018b
+  critic_hidden: [256, 256] # Haarnoja et al. 2018b
   init_alpha: 1.0
   target_entropy: null      # null: -|A| (Haarnoja et al. 2018b)
   batch_size: 64            # paper sec. 5
   env_steps_per_update: 2   # paper sec. 5: replay ratio 32 with batch 64 = two env steps per update
+  updates_per_round: 1      # updates after each env_steps_per_update env steps (update-to-data ratio 1/2)
   random_steps: 1000        # paper sec. 5: 1000 random interactions before training
   pretrain_updates: 0       # paper sec. 5 uses 3000 with demos (sac_demo)
   l2: 0.0                   # L2 on actor and critic weights (paper sec. 5, with demos)
@@ -38,6 +40,11 @@ algo:
                             # 2022; an extension, not in the paper: docs/horizon.md)
   value_ceiling: null       # Q targets <= this, the largest return the task pays; an intervention,
                             # not in the paper: docs/results.md, fig. 2 (variant sac_demo_ceiling)
+  critics: 2                # E: SAC's clipped double Q (Fujimoto et al. 2018; Haarnoja et al. 2018b)
+  layer_norm: false         # LayerNorm after each hidden layer of the critics (RLPD)
+  target_subset: null       # M: the target's min over M random critics per update; null: all E (RLPD: 2)
+  actor_q: min              # min | mean: the actor's objective over the critics (eq. 5: min; RLPD: mean)
+  entropy_backup: true      # the -alpha log pi term in the target, eq. 3 (RLPD: false)
   compile: auto             # the update as one torch.compile graph (~40% faster on CPU; compiles first);
                             # auto: on for runs of >= 10000 updates with a C++ compiler (sacr2/agent/compile_choice.py)
 

@@ -9,12 +9,16 @@ import torch
 from torch import Tensor
 
 
-def soft_target(reward: Tensor, discount: Tensor, next_q_min: Tensor, next_log_prob: Tensor, alpha: Tensor) -> Tensor:
+def soft_target(reward: Tensor, discount: Tensor, next_q_min: Tensor, next_log_prob: Tensor,
+                alpha: Tensor | None) -> Tensor:
     """y = r + gamma (1 - d) [min_j Q'_j(s', a') - alpha log pi(a'|s')]   (eq. 3, soft Bellman).
 
     ``discount`` already holds gamma^m (1 - d); for the n-step target ``reward`` is the discounted
-    m-step return, so the same function gives y_1 and y_n.
+    m-step return, so the same function gives y_1 and y_n. ``alpha`` None: no entropy term in the
+    backup, y = r + gamma (1 - d) min_j Q'_j(s', a') (RLPD's ``backup_entropy: False``).
     """
+    if alpha is None:
+        return reward + discount * next_q_min
     return reward + discount * (next_q_min - alpha * next_log_prob)
 
 
@@ -40,9 +44,10 @@ def critic_loss(q: Tensor, target: Tensor, weight: Tensor) -> Tensor:
     return (weight * (q - target).pow(2)).mean(-1).sum()
 
 
-def actor_loss(q_pi_min: Tensor, log_prob: Tensor, alpha: Tensor, weight: Tensor) -> Tensor:
-    """L(pi_theta) = -E[min_j Q_phi_j(s, a~) - alpha log pi(a~|s)]   (eq. 5)."""
-    return (weight * (alpha * log_prob - q_pi_min)).mean()
+def actor_loss(q_pi: Tensor, log_prob: Tensor, alpha: Tensor, weight: Tensor) -> Tensor:
+    """L(pi_theta) = -E[min_j Q_phi_j(s, a~) - alpha log pi(a~|s)]   (eq. 5); ``q_pi`` is the
+    critics' min (the paper's) or their mean (RLPD's actor, rfcl/agents/sac/loss.py)."""
+    return (weight * (alpha * log_prob - q_pi)).mean()
 
 
 def q_filter(q_demo: Tensor, q_pi: Tensor) -> Tensor:
@@ -84,8 +89,12 @@ def l2_decay_groups(module: torch.nn.Module, l2: float) -> list[dict]:
     The loss lambda/2 ||W||^2 has gradient lambda W, exactly Adam's (coupled) ``weight_decay``, so it
     is applied there, to weights only: biases are not regularised.
     """
-    weights = [p for n, p in module.named_parameters() if not n.endswith("bias")]
-    biases = [p for n, p in module.named_parameters() if n.endswith("bias")]
+    # A LayerNorm's gain and offset are not weights of a layer: like biases, they are not decayed.
+    def decayed(name: str) -> bool:
+        return not name.endswith("bias") and not name.startswith("norms.")
+
+    weights = [p for n, p in module.named_parameters() if decayed(n)]
+    biases = [p for n, p in module.named_parameters() if not decayed(n)]
     return [{"params": weights, "weight_decay": l2}, {"params": biases, "weight_decay": 0.0}]
 
 

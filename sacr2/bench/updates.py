@@ -79,7 +79,8 @@ def sacr2_runner(shape: Shape, fill: int, seed: int = 0, compile: bool = False) 
     torch.manual_seed(seed)
     g = torch.Generator().manual_seed(seed)
     batches = TensorBatches(random_transitions(fill, shape, g), shape.batch_size, g)
-    agent = SACAgent(shape.obs_dim, shape.act_dim, SACConfig(hidden=list(shape.hidden), compile=compile))
+    cfg = SACConfig(actor_hidden=list(shape.hidden), critic_hidden=list(shape.hidden), compile=compile)
+    agent = SACAgent(shape.obs_dim, shape.act_dim, cfg)
     start = time.perf_counter()
     agent.update(batches.sample())  # compiles, with compile=True
     first_update_s = time.perf_counter() - start
@@ -291,7 +292,8 @@ def build_runners(shape: Shape, fill: int, mechanisms: Mapping[str, Sequence[str
     else:
         missing["sb3"] = None
         notes.append("sb3: n/a, switched off (sb3=false)")
-    base = [f"algo.hidden=[{','.join(str(h) for h in shape.hidden)}]", f"algo.batch_size={shape.batch_size}",
+    widths = f"[{','.join(str(h) for h in shape.hidden)}]"
+    base = [f"algo.actor_hidden={widths}", f"algo.critic_hidden={widths}", f"algo.batch_size={shape.batch_size}",
             f"buffer.capacity={fill}"]
     todo = [(name, False) for name in mechanisms]
     todo += [(name, True) for name in compiled_mechanisms if compiled and name in mechanisms]

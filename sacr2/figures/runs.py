@@ -19,7 +19,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, flatten, is_ignored, with_newer_keys
+from sacr2.config_upgrade import flatten, upgrade_flat
+from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, is_ignored
 
 METRICS = "metrics.csv"
 METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result record's
@@ -57,7 +58,7 @@ class Run:
     flat: dict = field(init=False)    # the config flattened to dotted keys
 
     def __post_init__(self) -> None:
-        self.flat = with_newer_keys(flatten(self.config))  # records older than a key read as its old default
+        self.flat = upgrade_flat(flatten(self.config))  # records older than a key read as its old default
 
     @property
     def seed(self):

@@ -23,6 +23,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
+from sacr2.config_upgrade import flatten, upgrade_flat
+
 log = logging.getLogger("sacr2")
 
 LOCK = "run.lock"
@@ -39,22 +41,6 @@ VARIANT_IGNORED_KEYS = RUN_IGNORED_KEYS + ("seed", "device", "torch_threads", "f
                                            "train.success_window")
 
 
-# Keys added to the config after runs were made, with the value that gives those runs' behaviour:
-# a config without one reads as if it had that value (a record or checkpoint of the default planner
-# made before goal_depth existed is a run of goal_depth: null). Only where its parent node exists.
-NEWER_KEY_DEFAULTS: dict[str, Any] = {"demo.planner.goal_depth": None, "demo.planner.goal_samples": 1}
-
-
-def with_newer_keys(flat: dict[str, Any]) -> dict[str, Any]:
-    """A flattened config with the :data:`NEWER_KEY_DEFAULTS` it lacks filled in."""
-    out = dict(flat)
-    for key, value in NEWER_KEY_DEFAULTS.items():
-        parent = key.rsplit(".", 1)[0] + "."
-        if key not in out and any(k.startswith(parent) for k in out):
-            out[key] = value
-    return out
-
-
 class RunFolderError(RuntimeError):
     """A run folder that this process may not use; the message names the folder (one line)."""
 
@@ -64,18 +50,6 @@ def is_ignored(key: str, ignored: tuple[str, ...]) -> bool:
     return any(key == k or (k.endswith(".") and key.startswith(k)) for k in ignored)
 
 
-def flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """A nested config as {dotted key: leaf}; an empty mapping is a leaf, so that ``x: {}`` differs
-    from a config without ``x``."""
-    out: dict[str, Any] = {}
-    for k, v in d.items():
-        if isinstance(v, Mapping) and v:
-            out.update(flatten(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
-
-
 _ABSENT = object()
 
 
@@ -83,7 +57,7 @@ def config_differences(old: Mapping[str, Any], new: Mapping[str, Any],
                        ignored: tuple[str, ...] = RUN_IGNORED_KEYS) -> dict[str, tuple[Any, Any]]:
     """{dotted key: (old value, new value)} of two resolved configs (plain nested dicts), less the
     ``ignored`` keys."""
-    a, b = with_newer_keys(flatten(old)), with_newer_keys(flatten(new))
+    a, b = upgrade_flat(flatten(old)), upgrade_flat(flatten(new))
     return {k: (a.get(k, _ABSENT), b.get(k, _ABSENT)) for k in sorted(a.keys() | b.keys())
             if not is_ignored(k, ignored) and a.get(k, _ABSENT) != b.get(k, _ABSENT)}
 

@@ -16,7 +16,7 @@ def _batch(n=8, obs_dim=3, act_dim=2, seed=0):
 @pytest.mark.parametrize("floor,ceiling", [(False, None), (True, None), (False, 0.5)])
 def test_critic_losses_match_reference(nstep, floor, ceiling):
     torch.manual_seed(0)
-    agent = SACAgent(3, 2, SACConfig(hidden=[16, 16], nstep=nstep, init_alpha=0.3, value_floor=floor,
+    agent = SACAgent(3, 2, SACConfig(actor_hidden=[16, 16], critic_hidden=[16, 16], nstep=nstep, init_alpha=0.3, value_floor=floor,
                                      value_ceiling=ceiling))
     batch = _batch()
     before = copy.deepcopy(agent)
@@ -59,7 +59,7 @@ def test_critic_losses_match_reference(nstep, floor, ceiling):
 
 def test_polyak_target_update_and_parameters_move():
     torch.manual_seed(0)
-    agent = SACAgent(3, 2, SACConfig(hidden=[8], tau=0.1))
+    agent = SACAgent(3, 2, SACConfig(actor_hidden=[8], critic_hidden=[8], tau=0.1))
     t0 = [p.detach().clone() for p in agent.critic_target.parameters()]
     agent.update(_batch())
     for t_old, t_new, p in zip(t0, agent.critic_target.parameters(), agent.critic.parameters()):
@@ -69,7 +69,7 @@ def test_polyak_target_update_and_parameters_move():
 
 def test_bc_loss_and_actor_term_reported():
     torch.manual_seed(0)
-    agent = SACAgent(3, 2, SACConfig(hidden=[8], bc=True, actor_term=True))
+    agent = SACAgent(3, 2, SACConfig(actor_hidden=[8], critic_hidden=[8], bc=True, actor_term=True))
     batch = _batch()
     with torch.no_grad():
         pi = agent.actor.deterministic(batch["obs"])

@@ -1,4 +1,5 @@
-"""The fast SAC update (fused autograd nodes, fused Adam, compiled graph) equals a plain one."""
+"""The SAC update (one function: pure networks, torch.func gradients, in-graph Adam; eager and
+compiled) equals a plain autograd SAC."""
 import copy
 import math
 
@@ -9,7 +10,7 @@ from torch.nn import functional as F
 from sac_reference import critic_ref, random_batch
 from sacr2.agent import SACAgent, SACConfig
 from sacr2.agent import losses as L
-from sacr2.agent.networks import EnsembleCritic, TanhGaussianActor
+from sacr2.agent.networks import TanhGaussianActor
 
 
 # -- the fast update is the plain SAC update -------------------------------------------------------
@@ -85,11 +86,12 @@ def _batch(n=16, obs_dim=5, act_dim=3, seed=0):
     return random_batch(n, obs_dim, act_dim, seed, demo_pattern=(True, False, False, True))
 
 
+@pytest.mark.parametrize("compile", [False, True])
 @pytest.mark.parametrize("kw", [{}, {"nstep": True}, {"bc": True, "actor_term": True, "l2": 1e-3},
                                 {"lr_actor": 1e-3, "lr_alpha": 3e-3, "init_alpha": 0.2}])
-def test_fast_update_equals_plain_autograd_sac(kw):
+def test_update_equals_plain_autograd_sac(kw, compile):
     torch.manual_seed(0)
-    cfg = SACConfig(hidden=[32, 32], **kw)
+    cfg = SACConfig(actor_hidden=[32, 32], critic_hidden=[32, 32], compile=compile, **kw)
     agent = SACAgent(5, 3, cfg)
     ref = PlainSAC(agent, cfg)
     batches = [_batch(seed=s) for s in range(3)]
@@ -113,41 +115,6 @@ def test_fast_update_equals_plain_autograd_sac(kw):
     assert all(float(s["step"]) == 6 for s in state.values())
 
 
-def test_fused_network_nodes_have_autograd_gradients():
-    """The hand-written backward passes against autograd through the plain modules (Adam hides a
-    gradient's scale, so the update test alone would not catch a scaled gradient)."""
-    torch.manual_seed(0)
-    critic = EnsembleCritic(5, 3, [16, 8]).double()
-    obs = torch.randn(12, 5, dtype=torch.double)
-    act = torch.randn(12, 3, dtype=torch.double, requires_grad=True)
-    g = torch.randn(2, 12, dtype=torch.double)
-    params = list(critic.parameters())
-    want = torch.autograd.grad(critic(obs, act), [act, *params], g)
-    got = torch.autograd.grad(critic.fused(obs, act), [act, *params], g)
-    assert all(torch.allclose(a, b) for a, b in zip(got, want))
-    (got_a,) = torch.autograd.grad(critic.fused(obs, act, frozen=True), [act], g)
-    assert torch.allclose(got_a, want[0])
-
-    actor = TanhGaussianActor(5, 3, [16, 8]).double()
-    with torch.no_grad():  # push some log sigma past both clamp bounds
-        actor.head.bias[3:] = torch.tensor([4.0, -8.0, 0.0], dtype=torch.double)
-    ahead = torch.randn(8, 5, dtype=torch.double)
-    params = list(actor.parameters())
-    torch.manual_seed(1)
-    a_all, lp_all = actor.sample(torch.cat([ahead, obs]))  # the reference, at all rows
-    torch.manual_seed(1)
-    a_ahead, lp_ahead, a_pi, lp_pi, det = actor.sample_pair(ahead, obs)
-    assert torch.allclose(a_ahead, a_all[:8]) and torch.allclose(lp_ahead, lp_all[:8])
-    assert torch.allclose(a_pi, a_all[8:]) and torch.allclose(lp_pi, lp_all[8:])
-    assert torch.allclose(det, actor.deterministic(obs))
-    ga, gl, gd = torch.randn_like(a_pi), torch.randn_like(lp_pi), torch.randn_like(det)
-    want = torch.autograd.grad((a_all[8:] * ga).sum() + (lp_all[8:] * gl).sum() + (actor.deterministic(obs) * gd).sum(),
-                               params)
-    got = torch.autograd.grad((a_pi * ga).sum() + (lp_pi * gl).sum() + (det * gd).sum(), params)
-    assert all(torch.allclose(a, b) for a, b in zip(got, want))
-    assert not a_ahead.requires_grad and not lp_ahead.requires_grad
-
-
 def test_fast_act_is_the_sample_action():
     torch.manual_seed(0)
     actor = TanhGaussianActor(5, 3, [16, 8])
@@ -160,10 +127,10 @@ def test_fast_act_is_the_sample_action():
     assert not actor.act(obs).requires_grad
 
 
-def test_fused_adam_follows_optimizer_state_dict_round_trip():
+def test_update_follows_optimizer_state_dict_round_trip():
     """A resumed agent (modules and the three optimisers' state_dicts loaded) continues exactly."""
     torch.manual_seed(0)
-    cfg = SACConfig(hidden=[16, 16], l2=1e-4)
+    cfg = SACConfig(actor_hidden=[16, 16], critic_hidden=[16, 16], l2=1e-4)
     agent = SACAgent(5, 3, cfg)
     batches = [_batch(seed=s) for s in range(2)]
     for i in range(3):
@@ -188,7 +155,7 @@ def test_fused_adam_follows_optimizer_state_dict_round_trip():
 @pytest.mark.parametrize("value_floor,value_ceiling", [(False, None), (True, None), (False, 0.5)])
 def test_compiled_update_equals_eager_update(value_floor, value_ceiling):
     """SACConfig(compile=True): the whole update as one torch.compile graph, same numbers as eager."""
-    kw = {"hidden": [16, 16], "nstep": True, "bc": True, "q_filter": True, "actor_term": True, "l2": 1e-3,
+    kw = {"actor_hidden": [16, 16], "critic_hidden": [16, 16], "nstep": True, "bc": True, "q_filter": True, "actor_term": True, "l2": 1e-3,
           "value_floor": value_floor, "value_ceiling": value_ceiling}
     torch.manual_seed(0)
     eager = SACAgent(5, 3, SACConfig(**kw))
