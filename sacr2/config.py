@@ -111,10 +111,10 @@ OPTIONAL_KEYS = ("task.render_backend", "task.reward_mode")
 
 
 def _planned_tasks() -> tuple[str, ...]:
-    """The tasks with a demo script (tasks/__init__.py), imported only when demo=planner asks."""
-    from tasks import PLANNED_TASKS
+    """The tasks with a demo script (sacr2.task_registry), imported only when demo=planner asks."""
+    from sacr2.task_registry import planned_tasks
 
-    return PLANNED_TASKS
+    return planned_tasks()
 
 
 def _get(cfg: DictConfig, dotted: str) -> tuple[bool, Any]:

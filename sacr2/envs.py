@@ -35,6 +35,8 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from sacr2.task_registry import TASKS_PACKAGE, register_envs
+
 # Task-config keys forwarded to the task's constructor when it takes them (all optional; the task
 # keeps its defaults). A ManiSkill task that does not take them (PickCube-v1) gets the two general
 # ones another way: success_reward by scaling its sparse reward (scale_success_reward), render_size
@@ -152,7 +154,7 @@ def _gym_make(kwargs: dict[str, Any]) -> gym.Env:
     """``gym.make`` of a registered ManiSkill task (registering ours and ManiSkill's first)."""
     import mani_skill.envs  # noqa: F401  (registers ManiSkill's own tasks)
 
-    import tasks  # noqa: F401  (registers this project's tasks)
+    register_envs()
 
     quiet_maniskill()
     kwargs = dict(kwargs)
@@ -175,7 +177,7 @@ def make_env(task: Mapping, *, render: bool = False, num_envs: int | None = None
     import mani_skill.envs  # noqa: F401
     from mani_skill.utils.registration import REGISTERED_ENVS
 
-    import tasks  # noqa: F401
+    register_envs()
 
     env_id = str(task["id"])
     if env_id not in REGISTERED_ENVS:
@@ -266,7 +268,7 @@ def _cat(trees: list[Any]) -> Any:
 # Workers must not be forked from a process that may hold a Vulkan device (SAPIEN), so they start
 # from a fresh interpreter. A forkserver that has imported these once makes each start cheap
 # (~0.5 s instead of ~5 s of imports); the modules only register envs, they open no device.
-_WORKER_PRELOAD = ["torch", "mani_skill.envs", "mani_skill.utils.wrappers.gymnasium", "tasks", "sacr2.envs"]
+_WORKER_PRELOAD = ["torch", "mani_skill.envs", "mani_skill.utils.wrappers.gymnasium", TASKS_PACKAGE, "sacr2.envs"]
 
 
 def _worker_context() -> str:

@@ -17,14 +17,14 @@ class Rollout:
     frames: list[np.ndarray]  # camera images, one before the first step and one after each
     tcp: np.ndarray  # [length + 1, 3] TCP positions
     qpos: np.ndarray  # [length + 1, dof] joint positions
-    points: dict[str, tuple[np.ndarray, float]]  # the task's objects (tasks.scene_points): ([length + 1, 3], radius)
+    points: dict[str, tuple[np.ndarray, float]]  # the task's objects (task_registry.scene_points): ([length + 1, 3], radius)
     obs: np.ndarray  # [length, O] the agent's observation before each action
     action: np.ndarray  # [length, A] the actions taken
 
 
 def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool) -> Rollout:
     """One deterministic episode from a seeded reset; frames only when ``render``."""
-    from tasks import scene_points
+    from sacr2.task_registry import scene_points
 
     base = env.unwrapped
     obs, _ = env.reset(seed=seed)

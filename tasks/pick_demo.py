@@ -18,21 +18,23 @@ Phases (each a collision-free joint motion, timed by toppra and at rest at its e
 Executed steps are checked too (:meth:`PickScript.free`): a demo whose hand came near the table
 is not kept.
 
-The grasp is full-pose IK (sacr2.demos.planner.MotionPlanner.pose_ik): the TCP's approach axis
+The grasp is full-pose IK (sacr2.planning.planner.MotionPlanner.pose_ik): the TCP's approach axis
 (its z) points down and its closing axis (its y) is normal to one of the cube's side faces, the
 one of the four that turns the wrist least from where it starts.
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from sacr2.demos.planner import MotionPlanner, Plan, PlannerConfig
-from sacr2.demos.robot_model import load_robot_model
+from sacr2.planning.naming import settings_suffix
+from sacr2.planning.plan import Plan
+from sacr2.planning.planner import MotionPlanner, PlannerConfig
+from sacr2.planning.robot_model import load_robot_model
 
 FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
 FINGER_OPEN = 0.04  # m per finger: the Panda's full opening (the gripper action's +1)
@@ -75,8 +77,6 @@ def demo_params(task: Mapping) -> dict[str, Any]:
 
 def demo_name(task: Mapping) -> str:
     """The demo file name's task part: none for the default grasp, else ``_g`` and a hash of it."""
-    from sacr2.demos.generate import settings_suffix
-
     return settings_suffix("_g", vars(grasp_config(task)), vars(GraspConfig()))
 
 
@@ -97,28 +97,29 @@ def grasp_yaw(cube_yaw: float, hand_yaw: float) -> float:
 
 
 class PickScript:
-    """Plans a pick demo for an env just reset (sacr2.demos.recorder runs it)."""
+    """Plans a pick demo for an env just reset (sacr2.planning.recorder runs it)."""
 
-    def __init__(self, cfg: PlannerConfig, task: Mapping[str, Any], *, cube_half_size: float = 0.02) -> None:
+    def __init__(self, cfg: PlannerConfig, task: Mapping[str, Any], robot_base_pos: Sequence[float], *,
+                 cube_half_size: float = 0.02) -> None:
         self.grasp = grasp_config(task)
         cfg = replace(cfg, v_max=self.grasp.v_max, a_max=self.grasp.a_max)
         self.half = float(cube_half_size)
         robot = str(task["robot"])
         if robot != "panda":
             raise ValueError(f"task.robot={robot}: the pick demos are planned for ManiSkill's panda")
-        free = load_robot_model(robot, urdf_name="panda_v2", table_padding=PLAN_PADDING,
+        free = load_robot_model(robot, base_pos=robot_base_pos, urdf_name="panda_v2", table_padding=PLAN_PADDING,
                                 locked=dict.fromkeys(FINGERS, FINGER_OPEN))
         free.add_box("cube", [self.half] * 3)
         # Fingers on the cube's faces, the cube held at the TCP: what the carry must keep off the table.
-        held = load_robot_model(robot, urdf_name="panda_v2", table_padding=PLAN_PADDING,
+        held = load_robot_model(robot, base_pos=robot_base_pos, urdf_name="panda_v2", table_padding=PLAN_PADDING,
                                 locked=dict.fromkeys(FINGERS, self.half))
         # the TCP's z axis points down at the grasp, so the cube's centre is grasp.height along it
         held.add_box("held", [self.half] * 3, at_tcp=True, offset=[0.0, 0.0, self.grasp.height])
         self.open_hand = MotionPlanner(free, cfg)
         self.holding = MotionPlanner(held, cfg)
         self._executed_open, self._executed_closed = (
-            MotionPlanner(load_robot_model(robot, urdf_name="panda_v2", table_padding=EXECUTED_PADDING,
-                                           locked=dict.fromkeys(FINGERS, width)), cfg)
+            MotionPlanner(load_robot_model(robot, base_pos=robot_base_pos, urdf_name="panda_v2",
+                                           table_padding=EXECUTED_PADDING, locked=dict.fromkeys(FINGERS, width)), cfg)
             for width in (FINGER_OPEN, self.half))
         self._grasped_at = 0  # reference index where the close starts
 

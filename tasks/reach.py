@@ -46,6 +46,7 @@ from mani_skill.utils.structs import Pose
 from mani_skill.utils.structs.types import Array
 
 ENV_ID = "ReachTarget-v1"
+# World position of the robot base (unrotated): where _load_agent puts it and the planner plans from.
 ROBOT_BASE_POS = (-0.615, 0.0, 0.0)
 
 # Slices of the flat state observation (see the module docstring).
@@ -155,3 +156,8 @@ class ReachTargetEnv(BaseEnv):
 
     def compute_normalized_dense_reward(self, obs: Any, action: Array, info: dict) -> torch.Tensor:
         return self.compute_dense_reward(obs, action, info) / 2.0
+
+
+def scene_points(base: ReachTargetEnv) -> dict[str, tuple[torch.Tensor, float]]:
+    """{name: (positions [num_envs, 3], radius)} of the objects a logged rollout draws: the ball."""
+    return {"target": (base.target.pose.p, base.target_radius)}

@@ -1,14 +1,16 @@
 """The reach's demo script: one collision-free motion from the start pose into the ball
-(sacr2.demos.planner.MotionPlanner.plan), for the panda stick, which has no gripper."""
+(sacr2.planning.planner.MotionPlanner.plan), for the panda stick, which has no gripper."""
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from sacr2.demos.planner import MotionPlanner, Plan, PlannerConfig
-from sacr2.demos.robot_model import load_robot_model
+from sacr2.planning.plan import Plan
+from sacr2.planning.planner import MotionPlanner, PlannerConfig
+from sacr2.planning.robot_model import load_robot_model
+
 
 def demo_params(task: Mapping) -> dict[str, Any]:
     """What the demos depend on in the task config beyond env, robot, control mode and horizon
@@ -25,10 +27,10 @@ def demo_name(task: Mapping) -> str:
 
 
 class ReachScript:
-    """Plans a reach demo for an env just reset (sacr2.demos.recorder runs it)."""
+    """Plans a reach demo for an env just reset (sacr2.planning.recorder runs it)."""
 
-    def __init__(self, cfg: PlannerConfig, task: Mapping[str, Any]) -> None:
-        self.planner = MotionPlanner(load_robot_model(str(task["robot"])), cfg)
+    def __init__(self, cfg: PlannerConfig, task: Mapping[str, Any], robot_base_pos: Sequence[float]) -> None:
+        self.planner = MotionPlanner(load_robot_model(str(task["robot"]), base_pos=robot_base_pos), cfg)
 
     def plan(self, base: Any, q: np.ndarray) -> Plan | None:
         """The timed motion into this episode's ball from arm configuration q; None if none is found."""

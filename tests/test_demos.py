@@ -18,10 +18,10 @@ from omegaconf import OmegaConf
 
 from sacr2.demos import DemoFileError, load_demos, mean_demo_length, obtain_demos, reset_to_demo
 from sacr2.demos.generate import default_demo_path, generate_demos
-from sacr2.demos.planner import MotionPlanner
-from sacr2.demos.robot_model import TABLE_CENTER, TABLE_HALF, load_robot_model
 from sacr2.envs import make_env
-from tasks.reach import OBS_TARGET
+from sacr2.planning.planner import MotionPlanner
+from sacr2.planning.robot_model import TABLE_CENTER, TABLE_HALF, load_robot_model
+from tasks.reach import OBS_TARGET, ROBOT_BASE_POS
 
 ROOT = Path(__file__).resolve().parents[1]
 TASK = OmegaConf.load(ROOT / "conf" / "task" / "reach.yaml")
@@ -45,7 +45,7 @@ def env():
 
 @pytest.fixture(scope="module")
 def robot():
-    return load_robot_model()
+    return load_robot_model(base_pos=ROBOT_BASE_POS)
 
 
 @pytest.fixture(scope="module")
@@ -141,7 +141,7 @@ def test_rrtconnect_detours_around_obstacles(robot, planner) -> None:
 def test_ompl_exit_noise_is_muted() -> None:
     # Without the muting, this OMPL use makes nanobind print "leaked instances" at exit.
     code = (
-        "from sacr2.demos._quiet import import_ompl\n"
+        "from sacr2.planning._quiet import import_ompl\n"
         "ob, og = import_ompl(0)\n"
         "space = ob.RealVectorStateSpace(2)\n"
         "b = ob.RealVectorBounds(2); b.setLow(0.0); b.setHigh(1.0); space.setBounds(b)\n"

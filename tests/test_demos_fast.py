@@ -15,9 +15,10 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from sacr2.demos.generate import default_demo_path, generate_demos
-from sacr2.demos.planner import MotionPlanner, PlannerConfig
-from sacr2.demos.robot_model import load_robot_model
 from sacr2.envs import make_env
+from sacr2.planning.planner import MotionPlanner, PlannerConfig
+from sacr2.planning.robot_model import load_robot_model
+from tasks.reach import ROBOT_BASE_POS
 
 ROOT = Path(__file__).resolve().parents[1]
 TASK = OmegaConf.load(ROOT / "conf" / "task" / "reach.yaml")
@@ -81,7 +82,7 @@ def test_fast_demos_never_touch_the_table(files):
 
 @pytest.fixture(scope="module")
 def robot():
-    return load_robot_model()
+    return load_robot_model(base_pos=ROBOT_BASE_POS)
 
 
 def test_aim_point_lies_goal_depth_inside_the_near_surface(robot):

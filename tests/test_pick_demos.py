@@ -16,9 +16,11 @@ import torch
 from hydra import compose, initialize_config_dir
 
 from sacr2.demos.generate import default_demo_path, generate_demos
-from sacr2.demos.planner import MotionPlanner, Plan
-from sacr2.demos.robot_model import load_robot_model
 from sacr2.envs import make_env
+from sacr2.planning.plan import Plan
+from sacr2.planning.planner import MotionPlanner
+from sacr2.planning.robot_model import load_robot_model
+from tasks.pick import ROBOT_BASE_POS
 from tasks.pick_demo import FINGERS, grasp_yaw, top_down_rotation
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -61,7 +63,7 @@ def test_grasp_yaw_takes_the_cube_face_that_turns_the_wrist_least():
 
 @pytest.fixture(scope="module")
 def hand():
-    return load_robot_model("panda", urdf_name="panda_v2", locked=dict.fromkeys(FINGERS, 0.04))
+    return load_robot_model("panda", base_pos=ROBOT_BASE_POS, urdf_name="panda_v2", locked=dict.fromkeys(FINGERS, 0.04))
 
 
 def test_pose_ik_reaches_a_top_down_grasp_pose(hand):
@@ -83,7 +85,8 @@ def test_boxes_are_checked_only_while_switched_on(hand):
     assert hand.in_collision(REST)
     hand.enable("probe", False)
     assert not hand.in_collision(REST)
-    held = load_robot_model("panda", urdf_name="panda_v2", locked=dict.fromkeys(FINGERS, 0.02))
+    held = load_robot_model("panda", base_pos=ROBOT_BASE_POS, urdf_name="panda_v2",
+                            locked=dict.fromkeys(FINGERS, 0.02))
     held.add_box("held", [0.02] * 3, at_tcp=True)
     held.enable("held")
     low = MotionPlanner(held).pose_ik(pos * [1, 1, 0] + [0, 0, 0.02], top_down_rotation(-math.pi / 2), REST)

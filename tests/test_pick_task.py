@@ -67,7 +67,7 @@ def test_constructor_kwargs_follow_what_the_task_takes():
 
 
 def test_scene_points_are_the_tasks_objects():
-    from tasks import scene_points
+    from sacr2.task_registry import scene_points
 
     for cfg, want in [(PICK, {"cube": 0.02, "goal": 0.025}), (REACH, {"target": 0.05})]:
         env = make_env(cfg)
@@ -79,6 +79,23 @@ def test_scene_points_are_the_tasks_objects():
             where = base.cube.pose.p if "cube" in want else base.target.pose.p
             first = next(iter(points.values()))[0]
             assert torch.equal(first, where)
+        finally:
+            env.close()
+
+
+def test_each_task_states_the_robot_base_pose_its_env_uses():
+    # The planner plans in the world frame from this pose: it must be where the simulator puts the robot.
+    from sacr2.task_registry import planned_tasks, task_spec
+
+    for cfg in (REACH, PICK):
+        spec = task_spec(cfg.id)
+        assert spec is not None and spec.env_id in planned_tasks()
+        env = make_env(cfg)
+        try:
+            env.reset(seed=0)
+            pose = env.unwrapped.agent.robot.pose
+            assert torch.allclose(pose.p[0], torch.tensor(spec.robot_base_pos), atol=1e-6), cfg.id
+            assert torch.allclose(pose.q[0].abs(), torch.tensor([1.0, 0.0, 0.0, 0.0]), atol=1e-6), cfg.id  # unrotated
         finally:
             env.close()
 

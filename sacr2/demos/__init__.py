@@ -1,5 +1,6 @@
-"""Demonstrations: motion-planned (pinocchio IK + OMPL + toppra), recorded in ManiSkill's trajectory
-format, loaded as ``Episode``s, and used to reset episodes to demo states.
+"""Demonstrations for training: motion-planned by the task's demo script on sacr2.planning,
+cached in ManiSkill's trajectory format, loaded as ``Episode``s, and used to reset episodes to demo
+states.
 
 The training loop needs three things from here::
 
@@ -7,11 +8,10 @@ The training loop needs three things from here::
     N = mean_demo_length(demos)                   # SACR2's N (paper sec. 4)
     obs = reset_to_demo(env, demo, step_index)    # SACBC's reset to a demo state
 
-Modules: robot_model (pinocchio + coal world), planner (position and full-pose IK, paths,
-timing, phases joined into one reference), recorder (execution in the env's action space through
-RecordEpisode), io / loader (the file format), reset, generate, __main__ (CLI: ``python -m
+Modules: generate (the cache key and file, a task's demo script run through
+sacr2.planning.recorder), io / loader (the file format), reset, __main__ (CLI: ``python -m
 sacr2.demos task=reach demo.count=1000 demo.path=FILE.h5``). What to plan in an episode is the
-task's: its demo script in ``tasks/<task>_demo.py`` (``tasks.demo_script``).
+task's: its demo script in ``tasks/<task>_demo.py``, found through ``sacr2.task_registry``.
 """
 from __future__ import annotations
 

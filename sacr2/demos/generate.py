@@ -1,17 +1,16 @@
 """Generate a demo file from a task config and a demo config (conf/demo/planner.yaml)."""
 from __future__ import annotations
 
-import hashlib
-import json
 import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from sacr2.demos.io import read_meta, write_meta
-from sacr2.demos.planner import PlannerConfig
-from sacr2.demos.recorder import GenerationStats, open_recording, record_demos
-from tasks import demo_script
+from sacr2.planning.naming import settings_suffix
+from sacr2.planning.planner import PlannerConfig
+from sacr2.planning.recorder import GenerationStats, open_recording, record_demos
+from sacr2.task_registry import demo_script, task_spec
 
 DEFAULT_DIR = Path("outputs") / "demos"
 
@@ -65,15 +64,6 @@ def default_demo_path(demo: Mapping, task: Mapping) -> Path:
     return DEFAULT_DIR / f"{name}.h5"
 
 
-def settings_suffix(tag: str, values: Mapping[str, Any], defaults: Mapping[str, Any]) -> str:
-    """``tag`` and a hash of the settings in ``values`` that differ from ``defaults``; "" if none do.
-    Keeps the default set's file name short and gives every other set its own."""
-    changed = {k: v for k, v in values.items() if v != defaults.get(k)}
-    if not changed:
-        return ""
-    return tag + hashlib.sha256(json.dumps(changed, sort_keys=True).encode()).hexdigest()[:8]
-
-
 def resolve_path(demo: Mapping, task: Mapping) -> Path:
     """demo.path (relative to the launch directory under Hydra) or the parameter-keyed default."""
     raw = demo.get("path")
@@ -114,7 +104,7 @@ def generate_demos(demo: Mapping, task: Mapping, path: Path | str, *, progress: 
     try:
         try:
             _, script_cls = demo_script(params["env_id"])
-            script = script_cls(planner_config(demo), _plain(task))
+            script = script_cls(planner_config(demo), _plain(task), task_spec(params["env_id"]).robot_base_pos)
             stats = record_demos(env, script, params["count"], params["seed"],
                                  max_attempts=demo.get("max_attempts"), keep_failures=params["keep_failures"],
                                  progress=progress)

@@ -40,7 +40,9 @@ def _index(tree: Mapping[str, Any], t: int) -> dict[str, Any]:
 def _env_from_file(meta: Mapping[str, Any]) -> gym.Env:
     import mani_skill.envs  # noqa: F401  (registers ManiSkill's tasks)
 
-    import tasks  # noqa: F401  (registers this project's tasks)
+    from sacr2.task_registry import register_envs
+
+    register_envs()
 
     info = meta["env_info"]
     kwargs = dict(info.get("env_kwargs") or {})

@@ -65,7 +65,7 @@ class Recording:
         """One evaluation episode: per-frame images, joints, TCP and the task's objects on the
         ``rollout_step`` timeline, plus the paths of those that move, all stamped with the
         training time they were taken at. ``points``: {name: ([T + 1, 3] positions, radius)}
-        (``tasks.scene_points``: the reach's target, the pick's cube and goal)."""
+        (``task_registry.scene_points``: the reach's target, the pick's cube and goal)."""
         self._at(env_step, update)
         self.stream.log("rollout/world/tcp_path", rr.LineStrips3D([tcp], colors=[[40, 140, 240]]))
         moving = {}

@@ -1,24 +1,22 @@
-"""Motion planning for the reach demos: IK (pinocchio) -> joint path (straight or OMPL RRTConnect,
-collision checks with coal) -> time parametrization (toppra) sampled at the control period.
+"""Motion planning: IK (pinocchio) -> joint path (straight or OMPL RRTConnect, collision checks
+with coal) -> time parametrization (toppra) sampled at the control period, for goals a task's demo
+script states (a ball to reach, a grasp pose) in the world frame of its RobotModel.
 
 RLBench, whose demos the paper uses (sec. 5), plans with OMPL the same way: sample a goal
 configuration by IK, plan in joint space, then time it.
 """
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from sacr2.demos import _quiet
-from sacr2.demos.robot_model import RobotModel
-
-POSE_ROT_TOL = 0.01  # rad of TCP orientation error that counts as solved for a full-pose goal (pose_ik)
-
-# toppra reports every parametrization at INFO; under an INFO root logger (Hydra's) that is noise.
-logging.getLogger("toppra").setLevel(logging.WARNING)
+from sacr2.planning import _quiet
+from sacr2.planning.ik import IKSettings, solve_pose, solve_position
+from sacr2.planning.plan import Plan
+from sacr2.planning.robot_model import RobotModel
+from sacr2.planning.timing import time_parametrize
 
 
 @dataclass(frozen=True)
@@ -46,49 +44,6 @@ class PlannerConfig:
     seed: int = 0
 
 
-@dataclass
-class Plan:
-    """A timed joint trajectory from the start configuration to an IK solution of the target."""
-
-    q: np.ndarray  # [T+1, nq] reference configurations at t = k * dt, q[0] = start
-    qd: np.ndarray  # [T+1, nq] reference velocities
-    waypoints: np.ndarray  # [W, nq] the geometric path that was timed (dense-checked)
-    q_goal: np.ndarray  # [nq]
-    method: str  # "straight" or "rrtconnect" (phases joined by Plan.then: theirs, joined by "+")
-    # [T+1] normalized gripper action sent while tracking towards q[i] (+1 open, -1 closed);
-    # None for a robot without a gripper
-    gripper: np.ndarray | None = None
-
-    def then(self, other: "Plan") -> "Plan":
-        """This plan followed by ``other``, which starts where this one ends."""
-        if not np.allclose(other.q[0], self.q[-1], atol=1e-9):
-            raise ValueError("the next phase must start where this plan ends")
-        return Plan(q=np.concatenate([self.q, other.q[1:]]), qd=np.concatenate([self.qd, other.qd[1:]]),
-                    waypoints=np.concatenate([self.waypoints, other.waypoints[1:]]), q_goal=other.q_goal,
-                    method=f"{self.method}+{other.method}",
-                    gripper=None if self.gripper is None and other.gripper is None else
-                    np.concatenate([self._commands(), other._commands()[1:]]))
-
-    def hold(self, periods: int, gripper: float | None = None) -> "Plan":
-        """This plan, then ``periods`` control periods at rest at its last point, with the gripper
-        command ``gripper`` (default: the last one)."""
-        g = self._commands()
-        still = np.repeat(self.q[-1:], periods, axis=0)
-        return Plan(q=np.concatenate([self.q, still]), qd=np.concatenate([self.qd, np.zeros_like(still)]),
-                    waypoints=self.waypoints, q_goal=self.q_goal, method=self.method,
-                    gripper=None if self.gripper is None and gripper is None else
-                    np.concatenate([g, np.full(periods, g[-1] if gripper is None else gripper)]))
-
-    def _commands(self) -> np.ndarray:
-        """The gripper commands, open (+1, what the recorder sends for a plan without any) if None."""
-        return np.ones(len(self.q)) if self.gripper is None else self.gripper
-
-    @property
-    def steps(self) -> int:
-        """Number of control periods the reference takes."""
-        return len(self.q) - 1
-
-
 class MotionPlanner:
     """Plans collision-free joint trajectories to put the TCP at a world position."""
 
@@ -96,6 +51,8 @@ class MotionPlanner:
         self.robot = robot
         self.cfg = cfg or PlannerConfig()
         self.rng = np.random.default_rng(self.cfg.seed)
+        self._ik = IKSettings(tol=self.cfg.ik_tol, iters=self.cfg.ik_iters, damping=self.cfg.ik_damping,
+                              null_gain=self.cfg.ik_null_gain)
         self._ompl = None  # built on first need: most reach queries are straight lines
 
     # ------------------------------------------------------------------ IK
@@ -106,62 +63,23 @@ class MotionPlanner:
         """
         for attempt in range(self.cfg.ik_restarts + 1):
             q0 = q_start if attempt == 0 else self.rng.uniform(self.robot.q_lower, self.robot.q_upper)
-            q = self._dls(np.asarray(target, float), np.array(q0, float), q_start)
+            q = solve_position(self.robot, np.asarray(target, float), np.array(q0, float), q_start, self._ik)
             if q is not None and not self.robot.in_collision(q):
                 return q
         return None
-
-    def _dls(self, target: np.ndarray, q: np.ndarray, q_rest: np.ndarray) -> np.ndarray | None:
-        lo, hi = self.robot.q_lower + 1e-4, self.robot.q_upper - 1e-4
-        lam2 = self.cfg.ik_damping ** 2
-        eye3 = np.eye(3)
-        for _ in range(self.cfg.ik_iters):
-            pos, J = self.robot.tcp_jacobian(q)
-            err = target - pos
-            dist = float(np.linalg.norm(err))
-            if dist < self.cfg.ik_tol:
-                return q
-            if dist > 0.1:  # long steps leave the linear regime: walk there in 10 cm strides
-                err *= 0.1 / dist
-            J_pinv = J.T @ np.linalg.solve(J @ J.T + lam2 * eye3, eye3)
-            null = np.eye(len(q)) - J_pinv @ J
-            q = np.clip(q + J_pinv @ err + self.cfg.ik_null_gain * null @ (q_rest - q), lo, hi)
-        pos = self.robot.tcp_position(q)
-        return q if np.linalg.norm(target - pos) < self.cfg.ik_tol else None
 
     def pose_ik(self, position: np.ndarray, rotation: np.ndarray, q_seed: np.ndarray,
                 q_rest: np.ndarray | None = None) -> np.ndarray | None:
         """A collision-free configuration with the TCP at a full world pose (within ik_tol and
-        POSE_ROT_TOL), from q_seed, then from random configurations; None if none is found."""
+        ik.POSE_ROT_TOL), from q_seed, then from random configurations; None if none is found."""
         q_rest = np.asarray(q_seed if q_rest is None else q_rest, float)
         for attempt in range(self.cfg.ik_restarts + 1):
             q0 = q_seed if attempt == 0 else self.rng.uniform(self.robot.q_lower, self.robot.q_upper)
-            q = self._dls_pose(np.asarray(position, float), np.asarray(rotation, float), np.array(q0, float), q_rest)
+            q = solve_pose(self.robot, np.asarray(position, float), np.asarray(rotation, float),
+                           np.array(q0, float), q_rest, self._ik)
             if q is not None and not self.robot.in_collision(q):
                 return q
         return None
-
-    def _dls_pose(self, p_goal: np.ndarray, R_goal: np.ndarray, q: np.ndarray, q_rest: np.ndarray) -> np.ndarray | None:
-        import pinocchio as pin
-
-        lo, hi = self.robot.q_lower + 1e-4, self.robot.q_upper - 1e-4
-        lam2 = self.cfg.ik_damping ** 2
-        eye6 = np.eye(6)
-        for _ in range(self.cfg.ik_iters):
-            pos, R, J = self.robot.tcp_pose_jacobian(q)
-            # 6-D error in world axes: translation, and the rotation vector log(R_goal R^T)
-            err = np.concatenate([p_goal - pos, pin.log3(R_goal @ R.T)])
-            if np.linalg.norm(err[:3]) < self.cfg.ik_tol and np.linalg.norm(err[3:]) < POSE_ROT_TOL:
-                return q
-            step = float(np.linalg.norm(err))
-            if step > 0.1:  # stay in the linear regime, as _dls does
-                err *= 0.1 / step
-            J_pinv = J.T @ np.linalg.solve(J @ J.T + lam2 * eye6, eye6)
-            null = np.eye(len(q)) - J_pinv @ J
-            q = np.clip(q + J_pinv @ err + self.cfg.ik_null_gain * null @ (q_rest - q), lo, hi)
-        pos, R = self.robot.tcp_pose(q)
-        ok = np.linalg.norm(p_goal - pos) < self.cfg.ik_tol and np.linalg.norm(pin.log3(R_goal @ R.T)) < POSE_ROT_TOL
-        return q if ok else None
 
     # ------------------------------------------------------------------ paths
     def segment_free(self, qa: np.ndarray, qb: np.ndarray, resolution: float | None = None) -> bool:
@@ -225,35 +143,11 @@ class MotionPlanner:
 
     # ------------------------------------------------------------------ timing
     def time_parametrize(self, waypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Time-optimal trajectory along the waypoints within v_max / a_max, sampled every dt.
-
-        Returns (q [T+1, nq], qd [T+1, nq], dense geometric path [M, nq] the trajectory follows).
-        """
-        import toppra as ta
-        import toppra.algorithm as algo
-        import toppra.constraint as constraint
-
-        seg = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
-        s = np.concatenate([[0.0], np.cumsum(seg)])
-        s /= s[-1]
-        geo = ta.SplineInterpolator(s, waypoints)
+        """Time-optimal trajectory along the waypoints within v_max / a_max (and the robot's own
+        velocity limits), sampled every dt: (q [T+1, nq], qd [T+1, nq], dense path [M, nq])."""
         v = np.minimum(self.robot.v_max, self.cfg.v_max)
         a = np.full(self.robot.nq, self.cfg.a_max)
-        # Grid density: enough points for the path's length, few enough to keep toppra ~ms.
-        n_grid = int(np.clip(20 * s.size + 40 * np.max(np.abs(waypoints[-1] - waypoints[0])), 30, 200))
-        instance = algo.TOPPRA(
-            [constraint.JointVelocityConstraint(np.stack([-v, v], 1)),
-             constraint.JointAccelerationConstraint(np.stack([-a, a], 1))],
-            geo, gridpoints=np.linspace(0.0, 1.0, n_grid), parametrizer="ParametrizeConstAccel")
-        traj = instance.compute_trajectory(0.0, 0.0)
-        if traj is None:
-            raise RuntimeError("toppra found no feasible time parametrization")
-        steps = max(1, math.ceil(traj.duration / self.cfg.dt))
-        t = np.minimum(np.arange(steps + 1) * self.cfg.dt, traj.duration)
-        q, qd = traj(t), traj(t, 1)
-        q[-1], qd[-1] = waypoints[-1], 0.0
-        dense = geo(np.linspace(0.0, 1.0, max(2, 10 * n_grid)))
-        return q, qd, dense
+        return time_parametrize(waypoints, v, a, self.cfg.dt)
 
     def aim_point(self, q_start: np.ndarray, target: np.ndarray, radius: float = 0.0) -> np.ndarray:
         """The IK goal for a ball of ``radius`` at ``target``: its centre, or with ``goal_depth`` the
@@ -289,7 +183,7 @@ class MotionPlanner:
                 if d @ axis < 0:
                     d = -d
                 aim = target + rho * d
-            q = self._dls(aim, np.array(q_start, float), q_start)
+            q = solve_position(self.robot, aim, np.array(q_start, float), q_start, self._ik)
             if q is None or self.robot.in_collision(q):
                 continue
             cost = float(np.max(np.abs(q - q_start)))

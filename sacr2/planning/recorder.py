@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from sacr2.demos.planner import Plan
+from sacr2.planning.plan import Plan
 
 
 @dataclass
@@ -76,7 +76,9 @@ def delta_action(q_next: np.ndarray, qd_next: np.ndarray, q: np.ndarray, *, delt
 
 
 class DemoScript(Protocol):
-    """A task's demo planning (tasks/<task>_demo.py): what to do in an episode just reset."""
+    """A task's demo planning (tasks/<task>_demo.py): what to do in an episode just reset.
+
+    The recorder knows no task: the script reads the goal off the env and plans it."""
 
     def plan(self, base: Any, q: np.ndarray) -> Plan | None: ...
 

@@ -1,7 +1,8 @@
 """Kinematic + collision model of a Panda for planning (pinocchio, coal), in the world frame.
 
-The model mirrors ManiSkill's table scene (tasks/reach.py, PickCube-v1): the robot base at
-``ROBOT_BASE_POS`` (no rotation), ManiSkill's table as a box whose top is z = 0, and the floor.
+The model mirrors ManiSkill's table scene (TableSceneBuilder, which the project's tasks share): the
+robot base at a position the task states (no rotation), ManiSkill's table as a box whose top is
+z = 0, and the floor.
 Joints that a plan does not move (the gripper's fingers) are locked at a given opening, so a
 configuration is the arm's 7 joints. Boxes can be added for the objects of a task (:meth:`RobotModel.add_box`):
 fixed in the world (an obstacle) or held at the TCP (an object in the gripper), each switched on and
@@ -12,6 +13,7 @@ replaced by their convex hulls, as PhysX does for the simulated links.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,8 +21,6 @@ import numpy as np
 
 import coal
 import pinocchio as pin
-
-from tasks.reach import ROBOT_BASE_POS
 
 # The table's collision box as TableSceneBuilder builds it (box of half sizes (1.209, 0.6045, 0.46)
 # centred 0.46 above the actor origin, actor at (-0.12, 0, -0.9196) turned 90 deg about z), so in
@@ -146,14 +146,19 @@ class RobotModel:
                 self.gdata.deactivateCollisionPair(k)
 
 
-def load_robot_model(robot: str = "panda_stick", *, table_padding: float = 0.01, urdf_name: str | None = None,
-                     locked: dict[str, float] | None = None) -> RobotModel:
+def load_robot_model(robot: str = "panda_stick", *, base_pos: Sequence[float], table_padding: float = 0.01,
+                     urdf_name: str | None = None, locked: dict[str, float] | None = None) -> RobotModel:
     """Load the URDF/SRDF shipped in the mani-skill package, add table and floor obstacles.
 
+    ``base_pos``: the robot base's world position in the task's scene (the base is not rotated);
+    every position the model takes or returns is in that world frame.
     ``table_padding`` raises the table's top (m) so plans keep a margin the PD tracking may eat.
     ``urdf_name``: the asset's file stem when it differs from the robot's name (ManiSkill's
     ``panda`` is ``panda_v2``). ``locked``: joint name -> position for joints that stay fixed.
     """
+    base = np.asarray(base_pos, dtype=float)
+    if base.shape != (3,):
+        raise ValueError(f"base_pos must be a world position (x, y, z), got {base_pos!r}")
     asset_dir = panda_asset_dir()
     stem = urdf_name or robot
     urdf, srdf = asset_dir / f"{stem}.urdf", asset_dir / f"{stem}.srdf"
@@ -178,7 +183,6 @@ def load_robot_model(robot: str = "panda_stick", *, table_padding: float = 0.01,
     if srdf.is_file():
         pin.removeCollisionPairs(model, geom, str(srdf))
 
-    base = np.asarray(ROBOT_BASE_POS, dtype=float)
     robot_geoms = [i for i, g in enumerate(geom.geometryObjects) if g.parentJoint != 0]
     # Obstacles hang on the universe joint, expressed in the robot base frame (= world - base).
     half = TABLE_HALF + np.array([0.0, 0.0, table_padding / 2])
