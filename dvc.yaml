@@ -12,6 +12,8 @@ stages:
       cmd: python -m sacr2.demos task=${key} demo=planner demo.count=${demo_count} progress=false
       deps:
         - sacr2/demos
+        - sacr2/planning
+        - sacr2/task_registry.py
         - sacr2/envs.py
         - tasks
         - conf/demos.yaml
