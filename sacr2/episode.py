@@ -1,7 +1,7 @@
 """One finished episode, the unit that flows from the environment (or a demo file) into the replay.
 
 Data flows one way: environment or demo file -> Episode -> reward assignment (SACR2) ->
-transitions with n-step targets -> replay buffers -> sampler -> losses.
+transitions with n-step targets (their fields: sacr2.transition) -> replay buffers -> sampler -> losses.
 """
 from __future__ import annotations
 
@@ -47,29 +47,6 @@ class Episode:
     @property
     def act_dim(self) -> int:
         return self.action.shape[1]
-
-
-# The fields of a stored transition (leading dimension = number of transitions). The discount
-# factors already include gamma and the terminal mask, so the losses need no episode logic:
-#   y_1 = reward + discount * V(next_obs)                 (1-step target, eq. 3)
-#   y_n = nstep_return + nstep_discount * V(nstep_obs)    (n-step target of L_n)
-# and, with the value floor (an extension, sacr2/agent/sac.py), y <- max(y, mc_return).
-TRANSITION_FIELDS: dict[str, str] = {
-    "obs": "[O] observation",
-    "action": "[A] action",
-    "reward": "[] reward after reward assignment (SACR2 bonus / SQIL labels)",
-    "next_obs": "[O] next observation",
-    "discount": "[] gamma * (1 - terminated)",
-    "nstep_return": "[] sum_{k<m} gamma^k r_{t+k}, m = min(n, steps to episode end)",
-    "nstep_obs": "[O] observation m steps ahead",
-    "nstep_discount": "[] gamma^m * (1 - terminal within the m steps)",
-    "is_demo": "[] bool, the transition comes from a demonstration",
-    "mc_return": "[] sum_k gamma^k r_{t+k} to the end of an episode that ended terminal; -inf otherwise",
-}
-
-# What a field holds for transitions stored before it existed (a replay from an older checkpoint):
-# a value that changes nothing. An unknown return is -inf, a floor that never binds.
-FIELD_DEFAULTS: dict[str, float] = {"mc_return": float("-inf")}
 
 
 def mean_length(episodes: list[Episode]) -> float:

@@ -29,7 +29,7 @@ class Shape:
 
 
 def random_transitions(n: int, shape: Shape, generator: torch.Generator, demo_fraction: float = 0.1) -> dict[str, Tensor]:
-    """``n`` transitions with the fields of ``sacr2.episode.TRANSITION_FIELDS`` (random values)."""
+    """``n`` transitions with the fields of ``sacr2.transition.TRANSITION_FIELDS`` (random values)."""
     o, a = shape.obs_dim, shape.act_dim
 
     def randn(*size: int) -> Tensor:

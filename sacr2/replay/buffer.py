@@ -37,7 +37,7 @@ class ReplayBuffer:
         return len(self) - self.demo_count
 
     def add(self, transitions: Mapping[str, Tensor]) -> Tensor:
-        """Store a batch of transitions (the fields of ``sacr2.episode.TRANSITION_FIELDS``); new
+        """Store a batch of transitions (the fields of ``sacr2.transition.TRANSITION_FIELDS``); new
         slots get the sampler's initial priority. Returns the slot indices."""
         st = self.storage
         n = transitions["is_demo"].shape[0]

@@ -67,7 +67,7 @@ class Replay(ABC):
 
     @abstractmethod
     def add(self, transitions: Mapping[str, Tensor]) -> None:
-        """Store transitions (the fields of ``sacr2.episode.TRANSITION_FIELDS``), demo or agent."""
+        """Store transitions (the fields of ``sacr2.transition.TRANSITION_FIELDS``), demo or agent."""
 
     def sample(self, batch_size: int, generator: torch.Generator) -> dict[str, Tensor]:
         """A batch with the fields of ``TRANSITION_FIELDS``, ``weight`` (importance weights, ones when

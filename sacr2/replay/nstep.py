@@ -1,5 +1,5 @@
 """An episode's transitions with their 1-step and n-step targets (the fields of
-``sacr2.episode.TRANSITION_FIELDS``), so that the losses need no episode logic.
+``sacr2.transition.TRANSITION_FIELDS``), so that the losses need no episode logic.
 
 For transition t of an episode of T, with m = min(n, T - t) steps to the window's end:
     discount[t]       = gamma * (1 - terminal[t])
@@ -17,6 +17,7 @@ import torch
 from torch import Tensor
 
 from sacr2.episode import Episode
+from sacr2.transition import as_transitions
 
 
 def episode_transitions(episode: Episode, rewards: Tensor, gamma: float, n: int) -> dict[str, Tensor]:
@@ -48,7 +49,7 @@ def episode_transitions(episode: Episode, rewards: Tensor, gamma: float, n: int)
         mc_return = torch.full((t_len,), float("-inf"), device=device)
     # the window t..t+m-1 holds the terminal step exactly when it reaches the episode's end
     terminal_in_window = terminal[-1] * (t + m == t_len)
-    return {
+    return as_transitions({
         "obs": episode.obs,
         "action": episode.action,
         "reward": rewards,
@@ -57,6 +58,6 @@ def episode_transitions(episode: Episode, rewards: Tensor, gamma: float, n: int)
         "nstep_return": nstep_return,
         "nstep_obs": episode.next_obs[t + m - 1],
         "nstep_discount": torch.pow(gamma, m.to(torch.float32)) * (1.0 - terminal_in_window),
-        "is_demo": torch.full((t_len,), episode.is_demo, dtype=torch.bool, device=device),
+        "is_demo": torch.full((t_len,), episode.is_demo, device=device),
         "mc_return": mc_return,
-    }
+    })

@@ -9,14 +9,13 @@ first batch added or from ``specs``.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import torch
 from torch import Tensor
 
-from sacr2.episode import FIELD_DEFAULTS, TRANSITION_FIELDS
+from sacr2.transition import TRANSITION_FIELDS, default_of
 
 Spec = tuple[tuple[int, ...], torch.dtype]  # per-transition shape, dtype
 
@@ -25,16 +24,8 @@ _EXACT = {torch.float32, torch.float16, torch.bfloat16, torch.bool, torch.uint8,
 
 
 def transition_specs(obs_dim: int, act_dim: int) -> dict[str, Spec]:
-    """The specs of ``sacr2.episode.TRANSITION_FIELDS``, read from its ``[O]``/``[A]``/``[]`` shapes."""
-    dims = {"O": obs_dim, "A": act_dim}
-    specs: dict[str, Spec] = {}
-    for name, doc in TRANSITION_FIELDS.items():
-        shape = re.match(r"\[([^\]]*)\]", doc)
-        if shape is None:
-            raise ValueError(f"TRANSITION_FIELDS[{name!r}] does not start with a [shape]: {doc!r}")
-        dtype = torch.bool if "bool" in doc else torch.float32
-        specs[name] = (tuple(dims[d.strip()] for d in shape.group(1).split(",") if d.strip()), dtype)
-    return specs
+    """The specs of ``sacr2.transition.TRANSITION_FIELDS``, in its order, for these dims."""
+    return {name: (f.size(obs_dim, act_dim), f.dtype) for name, f in TRANSITION_FIELDS.items()}
 
 
 @dataclass(frozen=True)
@@ -155,13 +146,13 @@ class TensorStorage:
 
     def load_state_dict(self, state: Mapping) -> None:
         """Restore a ``state_dict``. Into a storage built with ``specs``, a state saved before a field
-        existed loads too: that field gets its ``FIELD_DEFAULTS`` value (a replay from an older
-        checkpoint keeps training)."""
+        existed loads too: that field gets its schema default (``sacr2.transition``), so a replay from an
+        older checkpoint keeps training."""
         if state["capacity"] != self.capacity:
             raise ValueError(f"a storage of capacity {state['capacity']} cannot load into one of {self.capacity}")
         saved = dict(state["specs"])
         missing = [n for n in self._slots if n not in saved]
-        unknown = [n for n in missing if n not in FIELD_DEFAULTS]
+        unknown = [n for n in missing if default_of(n) is None]
         if unknown:
             raise KeyError(f"the saved replay has no field {', '.join(unknown)}, and it has no default")
         data = state["data"]
@@ -174,5 +165,5 @@ class TensorStorage:
                 self._data[:data.shape[0], new.start:new.stop].copy_(data[:, old.start:old.stop])
             for name in missing:
                 s = self._slots[name]
-                self._data[:data.shape[0], s.start:s.stop].fill_(FIELD_DEFAULTS[name])
+                self._data[:data.shape[0], s.start:s.stop].fill_(default_of(name))
         self.ptr, self.size = int(state["ptr"]), int(state["size"])

@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from sacr2.episode import TRANSITION_FIELDS
+from sacr2.transition import TRANSITION_FIELDS
 from sacr2.replay.nstep import episode_transitions
 
 

@@ -6,7 +6,7 @@ import io
 import pytest
 import torch
 
-from sacr2.episode import TRANSITION_FIELDS
+from sacr2.transition import TRANSITION_FIELDS
 from sacr2.replay.buffer import ReplayBuffer
 from sacr2.replay.nstep import episode_transitions
 from sacr2.replay.prioritized import PrioritizedSampler
@@ -104,6 +104,7 @@ def test_a_replay_saved_before_a_field_existed_loads_with_its_default(make_episo
     for k in old_specs:
         assert torch.equal(got[k], tr[k]), k
     assert torch.isneginf(got["mc_return"]).all()
+    assert (got["mc_return"] == TRANSITION_FIELDS["mc_return"].default).all()  # the schema's declared default
     assert new.add(tr).tolist() == [5, 6, 7, 0, 1]  # and it takes today's transitions after them
     assert torch.equal(new.get(torch.tensor([5]))["mc_return"], tr["mc_return"][:1])
     with pytest.raises(KeyError, match="nstep_obs"):
