@@ -69,6 +69,8 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "algo.target_subset": (lambda v: v is None or (_int(v) and v > 0), "null or a positive integer"),
     "algo.actor_q": one_of("min", "mean"),
     "algo.entropy_backup": BOOL,
+    "algo.target_entropy": (lambda v: v is None or _number(v), "null or a number"),
+    "algo.target_entropy_per_dim": (_number, "a number"),
     "algo.random_steps": NON_NEGATIVE_INT,
     "algo.pretrain_updates": NON_NEGATIVE_INT,
     "algo.l2": NON_NEGATIVE,

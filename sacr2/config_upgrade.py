@@ -24,6 +24,7 @@ ADDED: dict[str, Any] = {
     "algo.actor_q": "min",
     "algo.entropy_backup": True,
     "algo.updates_per_round": 1,
+    "algo.target_entropy_per_dim": -1.0,
 }
 # Keys split into several: each successor takes the old key's value (one hidden-layer list, then
 # one for the actor and one for the critics).

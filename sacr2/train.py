@@ -52,7 +52,8 @@ def agent_config(algo: DictConfig, actor_term: bool, updates: int = 0) -> SACCon
     return SACConfig(
         gamma=algo.gamma, tau=algo.tau, lr_actor=algo.lr_actor, lr_critic=algo.lr_critic,
         lr_alpha=algo.lr_alpha, actor_hidden=list(algo.actor_hidden), critic_hidden=list(algo.critic_hidden),
-        init_alpha=algo.init_alpha, target_entropy=algo.target_entropy, l2=algo.l2,
+        init_alpha=algo.init_alpha, target_entropy=algo.target_entropy,
+        target_entropy_per_dim=algo.target_entropy_per_dim, l2=algo.l2,
         nstep=algo.nstep.enabled, nstep_weight=algo.nstep.weight,
         bc=algo.bc.enabled, bc_weight=algo.bc.weight, q_filter=algo.bc.q_filter,
         actor_term=actor_term, compile=choose_compile(algo.compile, updates)[0],
@@ -351,9 +352,9 @@ class Trainer:
             self._online_updates(bar, count.owed_updates)  # an extended budget: what the old one cut off
         while count.online_updates < self.online_updates:
             self._env_step(random=False)
-            due = u * ((count.online_steps + n) // k - count.online_steps // k)
+            due = updates_due(count.online_steps, n, k, u)
             count.online_steps += n
-            self._online_updates(bar, due)  # u updates per k env steps, whatever n
+            self._online_updates(bar, due)
             self._maybe_checkpoint()
 
     def _online_updates(self, bar, due: int) -> None:
@@ -376,6 +377,13 @@ class Trainer:
         self.env.close()
         if self._eval_env is not None:
             self._eval_env.close()
+
+
+def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
+    """Updates owed after ``n`` more env steps, ``steps_before`` done: ``u`` for each multiple of ``k``
+    env steps crossed (paper sec. 5: k = 2, u = 1; RLPD: k = 1, u = 16, or k = 32, u = 16), the
+    same whatever the number of sub-envs n."""
+    return u * ((steps_before + n) // k - steps_before // k)
 
 
 def schedule_updates(checkpoint: dict) -> int:

@@ -27,10 +27,11 @@ HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ab
                  "value_floor", "value_floor_fast"}
 SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
+LEARNERS = {"rlpd", "pick_rlpd"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS
 
 
 def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():

@@ -14,7 +14,8 @@ algo:
   actor_hidden: [256, 256]  # Haarnoja et al. 2018b
   critic_hidden: [256, 256] # Haarnoja et al. 2018b
   init_alpha: 1.0
-  target_entropy: null      # null: -|A| (Haarnoja et al. 2018b)
+  target_entropy: null      # null: target_entropy_per_dim * |A|
+  target_entropy_per_dim: -1.0  # Haarnoja et al. 2018b: -|A|
   batch_size: 64            # paper sec. 5
   env_steps_per_update: 2   # paper sec. 5: replay ratio 32 with batch 64 = two env steps per update
   updates_per_round: 1      # updates after each env_steps_per_update env steps (update-to-data ratio 1/2)

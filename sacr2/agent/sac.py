@@ -30,7 +30,8 @@ class SACConfig:
     actor_hidden: list[int] = field(default_factory=lambda: [256, 256])
     critic_hidden: list[int] = field(default_factory=lambda: [256, 256])
     init_alpha: float = 1.0
-    target_entropy: float | None = None  # None: -|A| (Haarnoja et al. 2018b)
+    target_entropy: float | None = None  # None: target_entropy_per_dim * |A|
+    target_entropy_per_dim: float = -1.0  # -1: Haarnoja et al. 2018b; RLPD: -1/2
     l2: float = 0.0
     nstep: bool = False
     nstep_weight: float = 1.0  # lambda_n
@@ -74,7 +75,8 @@ class SACAgent(torch.nn.Module):
         self.critic = EnsembleCritic(obs_dim, act_dim, cfg.critic_hidden, ensemble=cfg.critics, layer_norm=cfg.layer_norm)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
         self.log_alpha = torch.nn.Parameter(torch.tensor(float(cfg.init_alpha)).log())
-        self.target_entropy = float(-act_dim if cfg.target_entropy is None else cfg.target_entropy)
+        self.target_entropy = float(cfg.target_entropy_per_dim * act_dim if cfg.target_entropy is None
+                                    else cfg.target_entropy)
         self.to(device)
         fused = {"fused": True}  # the state layout the update's Adam reads (optim_state.py)
         self.actor_opt = torch.optim.Adam(L.l2_decay_groups(self.actor, cfg.l2), lr=cfg.lr_actor, **fused)

@@ -193,3 +193,23 @@ def test_build_replay_reads_the_project_config():
         build_replay({"kind": "two", "capacity": 10}, 24, 7, "cpu", 1000)  # no demo_fraction
     with pytest.raises(ValueError):
         build_replay({"kind": "three"}, 24, 7, "cpu", 1000)
+
+
+def test_symmetric_batches_hold_exactly_half_demos(make_episode):
+    """RLPD's symmetric sampling (conf/algo/rlpd.yaml): half of every batch from the demos."""
+    from hydra import compose, initialize_config_dir
+
+    with initialize_config_dir(str(CONF.parents[1]), version_base="1.3"):
+        cfg = compose("config", overrides=["algo=rlpd", "buffer.capacity=10000"])
+    replay = build_replay(cfg, 3, 2, "cpu", 1000)
+    for s in range(3):
+        ep = make_episode(40, terminated=True, is_demo=True, seed=s)
+        replay.add(episode_transitions(ep, ep.reward, 0.9, 1))
+    for s in range(4):
+        ep = make_episode(50, truncated=True, seed=10 + s)
+        replay.add(episode_transitions(ep, ep.reward, 0.9, 1))
+    g = torch.Generator().manual_seed(0)
+    for _ in range(10):
+        batch = replay.sample(256, g)
+        assert int(batch["is_demo"].sum()) == 128
+        assert torch.equal(batch["weight"], torch.ones(256))  # uniform: no importance weights
