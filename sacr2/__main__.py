@@ -215,8 +215,39 @@ def hydra_argv(argv: list[str]) -> list[str]:
     return flags + list(args.overrides)
 
 
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def check_group_options(overrides: list[str], conf: Path = CONF) -> None:
+    """Refuse an option of a config group (``variant=nope``, ``+experiment=nope``, each value of a
+    sweep) that has no file, in one line naming it and the valid ones (Hydra would print its whole
+    list of options and overrides)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except HydraException:
+        return  # Hydra reports a malformed override itself
+    for o in parsed:
+        group = conf / o.key_or_group
+        if o.is_delete() or "@" in o.key_or_group or not group.is_dir():
+            continue
+        values = list(o.sweep_iterator()) if o.is_sweep_override() else [o.value()]
+        valid = sorted(p.stem for p in group.glob("*.yaml"))
+        for value in values:
+            if isinstance(value, str) and value not in valid:
+                raise ConfigError(f"{o.key_or_group}={value} is not an option of {o.key_or_group}; valid: "
+                                  f"{', '.join(valid)} (conf/{o.key_or_group}/)")
+
+
 def main() -> None:
     sys.argv[1:] = hydra_argv(sys.argv[1:])
+    try:
+        check_group_options([a for a in sys.argv[1:] if not a.startswith("-")])
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
     resume = [a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("resume=")]
     if resume and resume[0] not in ("", "null"):
         logging.basicConfig(level=logging.INFO, format="[%(asctime)s][%(name)s][%(levelname)s] - %(message)s")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Callable, Collection, Iterator
+from collections.abc import Callable, Collection, Iterator, Sequence
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
@@ -37,7 +37,7 @@ NON_NEGATIVE = (lambda v: _number(v) and v >= 0, "a number >= 0")
 UNIT = (lambda v: _number(v) and 0 <= v <= 1, "a number in [0, 1]")
 OPEN_UNIT = (lambda v: _number(v) and 0 < v <= 1, "a number in (0, 1]")
 BOOL = (lambda v: isinstance(v, bool), "true or false")
-HIDDEN = (lambda v: isinstance(v, (list, tuple)) and len(v) > 0 and all(_int(h) and h > 0 for h in v),
+HIDDEN = (lambda v: isinstance(v, Sequence) and not isinstance(v, str) and len(v) > 0 and all(_int(h) and h > 0 for h in v),
           "a non-empty list of positive layer widths")
 
 
@@ -81,13 +81,13 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "algo.bc.weight": NON_NEGATIVE,
     "algo.bc.q_filter": BOOL,
     "algo.rewards.scheme": one_of("env", "sacr2", "sqil"),
-    "algo.rewards.bonus": auto_or((_number, "a number")),
+    "algo.rewards.bonus": auto_or((lambda v: _number(v) and v >= 0, "a number >= 0 (a negative bonus would be a penalty)")),
     "algo.rewards.relabel": BOOL,
     "algo.rewards.horizon": auto_or((lambda v: _int(v) and v >= 2, "an integer >= 2")),
     "algo.rewards.horizon_no_demo": (lambda v: _int(v) and v >= 2, "an integer >= 2"),
     "algo.reset_to_demo": UNIT,
     "algo.value_floor": BOOL,
-    "algo.value_ceiling": (lambda v: v is None or _number(v), "null or a number"),
+    "algo.value_ceiling": (lambda v: v is None or (_number(v) and v > 0), "null or a number > 0 (the largest return a task pays)"),
     "algo.compile": (lambda v: v in (True, False, "auto"), "true, false or auto"),
     "buffer.kind": one_of("one", "two"),
     "buffer.capacity": POSITIVE_INT,
@@ -99,6 +99,8 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "buffer.per.lambda3": NON_NEGATIVE,
     "buffer.per.eps_demo": NON_NEGATIVE,
     "demo.initial": NON_NEGATIVE_INT,
+    "demo.count": NON_NEGATIVE_INT,
+    "buffer.demo_fraction": (lambda v: v is None or UNIT[0](v), f"null or {UNIT[1]}"),
     "demo.ratio": (lambda v: _number(v) and 0 <= v < 1, "a number in [0, 1)"),
     "budget.updates": POSITIVE_INT,
     "budget.warmup_scale": NON_NEGATIVE,
@@ -178,6 +180,9 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         present, value = _get(cfg, key)
         if present and not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid: expected {allowed}")
+    if cfg.algo.batch_size > cfg.buffer.capacity:
+        raise ConfigError(f"algo.batch_size={cfg.algo.batch_size} is invalid: expected at most "
+                          f"buffer.capacity={cfg.buffer.capacity}, the most transitions the replay holds")
     subset = cfg.algo.get("target_subset")
     if subset is not None and subset > cfg.algo.critics:
         raise ConfigError(f"algo.target_subset={subset} is invalid: expected at most algo.critics={cfg.algo.critics}")
@@ -194,3 +199,8 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
     dev = str(cfg.device)
     if not (dev == "cpu" or dev == "cuda" or dev.startswith("cuda:")):
         raise ConfigError(f"device={dev!r} is invalid: expected cpu, cuda or cuda:N")
+    if dev.startswith("cuda"):
+        import torch
+
+        if not torch.cuda.is_available():
+            raise ConfigError(f"device={dev}: this machine has no CUDA device that torch can use; use device=cpu")

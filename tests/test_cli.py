@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 from hydra._internal.utils import get_args_parser
 
 from sacr2.__main__ import hydra_argv
@@ -81,11 +82,25 @@ def test_recording_has_curves_and_a_rollout(smoke_run):
     (["demo.ratio=1.5"], "demo.ratio=1.5"),
     (["buffer=two", "buffer.demo_fraction=2"], "buffer.demo_fraction=2"),
     (["task.target_radius=abc"], "task.target_radius='abc'"),
+    # a new user's mistakes that once gave a traceback, went unnoticed, hung or printed Hydra's whole help
+    (["algo.critic_hidden=[256,-1]"], "algo.critic_hidden=[256, -1] is invalid"),
+    (["device=cuda"] if not torch.cuda.is_available() else ["device=tpu"], "device="),
+    (["buffer.demo_fraction=1.5"], "buffer.demo_fraction=1.5 is invalid"),
+    (["demo.count=-1"], "demo.count=-1 is invalid"),
+    (["algo.value_ceiling=-1"], "algo.value_ceiling=-1 is invalid"),
+    (["algo.rewards.bonus=-5"], "algo.rewards.bonus=-5 is invalid"),
+    (["algo.batch_size=100000000"], "algo.batch_size=100000000 is invalid"),
+    (["algo.critics=2", "algo.target_subset=3"], "algo.target_subset=3 is invalid"),
+    (["variant=nope"], "variant=nope is not an option of variant"),
+    (["+experiment=nope"], "experiment=nope is not an option of experiment"),
 ])
 def test_bad_config_is_one_clear_line(args, needle, tmp_path):
     proc = run_cli(*args, "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT, timeout=120)
     assert proc.returncode != 0
     assert needle in proc.stderr
+    assert "Traceback" not in proc.stderr
+    if args[0] not in ("algo.batchsize=3", "algo=nope"):  # those two: Hydra's own few lines
+        assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "run" / "metrics.csv").exists()  # stopped before any work
 

@@ -70,6 +70,12 @@ PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
 CAPPED = {"algo.value_ceiling": 100.0}
 NO_DEMO = {**REACH, "demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
            "algo.value_floor": _off, "algo.value_ceiling": _unset}
+# RLPD's wall-time config (variant=rlpd_walltime): symmetric sampling, a LayerNorm ensemble with the
+# actor on the members' mean, 16 updates per 32 env steps; not the paper's, beside its learners.
+RLPD_WALLTIME = {"demo.source": _demos, "buffer.kind": "two", "buffer.demo_fraction": 0.5, "buffer.per.enabled": False,
+                 "algo.critics": 2, "algo.layer_norm": True, "algo.actor_q": "mean", "algo.entropy_backup": False,
+                 "algo.env_steps_per_update": 32, "algo.updates_per_round": 16, "algo.nstep.enabled": False,
+                 "algo.bc.enabled": False, "algo.value_ceiling": _unset, **DEFAULT_DEMOS}
 NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
 PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": NO_DEMO_N}
 
@@ -151,12 +157,19 @@ def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
     return Member(name, {**SACR2_STAR, **PAPER_DEMOS, "algo.rewards.bonus": bonus, "algo.rewards.relabel": relabel})
 
 
+def _rlpd_members(task: dict) -> tuple[Member, ...]:
+    """RLPD's wall-time config without and with the value floor (+experiment=rlpd, pick_rlpd)."""
+    return (Member("RLPD (wall-time)", {**RLPD_WALLTIME, **task, "algo.value_floor": _off}),
+            Member("RLPD (wall-time), value floor", {**RLPD_WALLTIME, **task, "algo.value_floor": True}))
+
+
 def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
     SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace; and
     SAC+Demo and SACR2* (b = 1) with their critic targets capped at the pick's success reward: the
     tests of whether a runaway critic is why they do not learn the grasp, or learn it late (docs/pick.md);
-    and SAC+Demo* with the value floor (+experiment=pick_floor), whether the extension transfers."""
+    SAC+Demo* with the value floor (+experiment=pick_floor), whether the extension transfers; and RLPD
+    (+experiment=pick_rlpd), the learner ManiSkill ships."""
     sacr2 = {**PAPER_DEMOS, **PICK, "algo.rewards.relabel": True}
     return (Member("SAC", {**NO_DEMO, **PICK, "algo.rewards.scheme": "env"}),
             Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS, **PICK}),
@@ -164,6 +177,7 @@ def _pick_members() -> tuple[Member, ...]:
             Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}),
             Member("SAC+Demo*, value floor (extension)",
                    {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK, "algo.value_floor": True}),
+            *_rlpd_members(PICK),
             Member("SACR2, b = 1", {**SACR2, **sacr2, "algo.rewards.bonus": 1.0}),
             *(Member(f"SACR2*, b = {b:g}", {**SACR2_STAR, **sacr2, "algo.rewards.bonus": b}) for b in (1.0, 0.5)),
             Member("SACR2*, b = 1, Q targets <= 100",
@@ -205,6 +219,12 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                     Member("SAC+Demo, Q targets <= 100",
                            {**SAC_DEMO, **PAPER_DEMOS, **CAPPED})))], "default demos"))),
     # Not a paper figure: the paper's question on a second task (+experiment=pick, README).
+    # Not a paper figure: which learner to use with demos on the reach (+experiment=rlpd, README).
+    PaperFigure("rlpd", "RLPD beside SAC+Demo* and the value floor on the reach (README, which learner)",
+                tuple(_with_lengths([Panel("Learners with demos", (
+                    Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS}),
+                    Member("SAC+Demo*, value floor (extension)", {**SAC_DEMO_STAR, **PAPER_DEMOS, "algo.value_floor": True}),
+                    *_rlpd_members(REACH)))], "default demos"))),
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}

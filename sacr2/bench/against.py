@@ -1,0 +1,91 @@
+"""``python -m sacr2.bench.against REF``: this checkout's SAC update against commit REF's, and RLPD's
+updates beside them, interleaved in one run.
+
+Each row is a worker process (``sacr2.bench.worker``) started in a checkout, REF's in a temporary
+git worktree, this one's in place; the rows take their rounds in turn (A B C A B C ...), one thread
+each, so that other load on the machine hits them alike. Prints updates/s per row, new over old
+per setup, and the time one run of each RLPD config would take here.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from sacr2.bench.timing import interleaved, load_average, machine
+
+ROOT = Path(__file__).resolve().parents[2]
+# RLPD's runs: 261k env steps, 5000 of them random, at each config's updates per env step
+RLPD_RUN_UPDATES = {"rlpd_walltime": (261_000 - 5000) // 2, "rlpd_sample_efficient": (261_000 - 5000) * 16}
+
+
+class Worker:
+    """``run(n)``: n updates in a worker process; blocks until it reports them done."""
+
+    def __init__(self, checkout: Path, setup: str, compile_: bool) -> None:
+        self.proc = subprocess.Popen([sys.executable, "-m", "sacr2.bench.worker", setup, "1" if compile_ else "0"],
+                                     cwd=checkout, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        line = self.proc.stdout.readline().split()
+        if not line or line[0] != "ready":
+            raise RuntimeError(f"worker {setup} in {checkout} did not start")
+        self.first_update_s = float(line[1])
+
+    def __call__(self, n: int) -> None:
+        self.proc.stdin.write(f"{n}\n")
+        self.proc.stdin.flush()
+        if self.proc.stdout.readline().strip() != "done":
+            raise RuntimeError("worker died")
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait(timeout=30)
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(prog="python -m sacr2.bench.against", description=__doc__.splitlines()[0])
+    p.add_argument("ref", help="the commit to compare with (e.g. 971a21a)")
+    p.add_argument("--updates", type=int, default=40, help="updates per round and row")
+    p.add_argument("--rounds", type=int, default=11)
+    p.add_argument("--rlpd", action=argparse.BooleanOptionalAction, default=True, help="also time RLPD's updates")
+    args = p.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        old = Path(tmp) / "ref"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(old), args.ref], check=True)
+        workers: dict[str, Worker] = {}
+        try:
+            for setup in ("sac", "sacr2_star"):
+                for compile_ in (False, True):
+                    tag = "compiled" if compile_ else "eager"
+                    workers[f"{setup} {tag} @{args.ref}"] = Worker(old, setup, compile_)
+                    workers[f"{setup} {tag} (this)"] = Worker(ROOT, setup, compile_)
+            if args.rlpd:
+                for setup in RLPD_RUN_UPDATES:
+                    workers[f"{setup} compiled (this)"] = Worker(ROOT, setup, True)
+            res = interleaved(workers, args.updates, args.rounds, warmup=max(2, args.updates // 10))
+        finally:
+            for w in workers.values():
+                w.close()
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
+    info = machine()
+    print(f"CPU: {info['cpu']} ({info['cpu_capability']}), torch {info['torch']}, 1 thread per row; "
+          f"load average at the end {load_average()}")
+    print(f"{'row':44s} {'updates/s':>10s} {'first update s':>15s}")
+    for name, w in workers.items():
+        print(f"{name:44s} {res[name]['rate']:10.1f} {w.first_update_s:15.1f}")
+    print("\nthis checkout over REF, per setup (median over rounds of the in-round ratio):")
+    for setup in ("sac", "sacr2_star"):
+        for tag in ("eager", "compiled"):
+            new, ref = res[f"{setup} {tag} (this)"]["rounds"], res[f"{setup} {tag} @{args.ref}"]["rounds"]
+            print(f"  {setup} {tag}: {statistics.median(a / b for a, b in zip(new, ref)):.3f}")
+    if args.rlpd:
+        print("\none RLPD run here (261k env steps, updates only, at the measured rate):")
+        for setup, updates in RLPD_RUN_UPDATES.items():
+            rate = res[f"{setup} compiled (this)"]["rate"]
+            print(f"  {setup}: {updates} updates / {rate:.1f} per s = {updates / rate / 3600:.1f} h")
+
+
+if __name__ == "__main__":
+    main()
