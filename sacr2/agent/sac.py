@@ -87,6 +87,7 @@ class SACAgent(torch.nn.Module):
         self._actor_alpha_state = AdamState(self.actor_opt, self.alpha_opt)
         self._key: UpdateSpec | None = None
         self._fn = None
+        self._prepared_for: tuple | None = None
 
     @property
     def alpha(self) -> Tensor:
@@ -107,9 +108,26 @@ class SACAgent(torch.nn.Module):
             value_floor=cfg.value_floor, value_ceiling=cfg.value_ceiling, layer_norm=cfg.layer_norm,
             actor_q=cfg.actor_q, entropy_backup=cfg.entropy_backup, target_subset=subset)
 
-    def update(self, batch: dict[str, Tensor]) -> UpdateResult:
-        """One update on ``batch``; a changed setting or a replaced optimiser state (``load_state_dict``)
-        rebuilds (and, with ``compile``, recompiles) the update function."""
+    def _cheap_key(self) -> tuple:
+        """What the spec and the cached tensor lists depend on, read in microseconds: the settings
+        and the optimisers' state objects and hyperparameters. Parameter tensors replaced by
+        ``to()`` and the like reset it through ``_apply``."""
+        return (tuple(vars(self.cfg).values()), self.target_entropy, self._critic_state._current_key(),
+                self._actor_alpha_state._current_key())
+
+    def _apply(self, fn, recurse=True):
+        self._prepared_for = None  # new parameter tensors: the cached views are stale
+        return super()._apply(fn, recurse)
+
+    def load_state_dict(self, state_dict, strict: bool = True, assign: bool = False):
+        self._prepared_for = None  # with assign=True the modules hold new tensors
+        return super().load_state_dict(state_dict, strict=strict, assign=assign)
+
+    def _prepare(self) -> None:
+        """Build (and with ``compile``, compile) the update for the current spec, and the argument
+        lists it takes: detached views of the parameters and the optimisers' state tensors, which
+        the update changes in place. Done again only when ``_cheap_key`` changes: rebuilding the
+        spec each update costs a few percent of a compiled update."""
         spec = self._spec()
         if spec != self._key:
             fn = make_update(spec)
@@ -119,8 +137,23 @@ class SACAgent(torch.nn.Module):
                 # which a process building many compiled agents (the tests, the bench) would reach.
                 torch._dynamo.config.recompile_limit = max(torch._dynamo.config.recompile_limit, 512)
                 fn = torch.compile(fn, fullgraph=True, dynamic=False)
-            self._fn = fn
-            self._key = spec
+            self._fn, self._key = fn, spec
+        cfg = self.cfg
+        keys = ["obs", "action", "weight", "next_obs", "reward", "discount"]
+        keys += ["nstep_obs", "nstep_return", "nstep_discount"] if cfg.nstep else []
+        keys += ["is_demo"] if cfg.bc else []
+        keys += ["mc_return"] if cfg.value_floor else []
+        self._args = ([p.detach() for p in self.critic.params()], [p.detach() for p in self.critic_target.params()],
+                      [p.detach() for p in self.actor.params()], self.log_alpha.detach(),
+                      self._critic_state.tensors(), self._actor_alpha_state.tensors())
+        self._batch_keys = keys
+        self._prepared_for = self._cheap_key()
+
+    def update(self, batch: dict[str, Tensor]) -> UpdateResult:
+        """One update on ``batch``; a changed setting or a replaced optimiser state (``load_state_dict``)
+        rebuilds (and, with ``compile``, recompiles) the update function."""
+        if self._cheap_key() != self._prepared_for:
+            self._prepare()
         cfg = self.cfg
         obs = batch["obs"]
         n = obs.shape[0]
@@ -128,15 +161,7 @@ class SACAgent(torch.nn.Module):
         # The noise of a' at s' (and s_n) and of a~ at s, in one draw, ahead rows first; then the
         # target's subset of critics, drawn without replacement for each update (RLPD).
         eps = torch.randn(k + n, batch["action"].shape[-1], dtype=obs.dtype, device=obs.device)
-        subset = torch.randperm(cfg.critics, device=obs.device)[:cfg.target_subset] if spec.target_subset else None
-        keys = ["obs", "action", "weight", "next_obs", "reward", "discount"]
-        keys += ["nstep_obs", "nstep_return", "nstep_discount"] if cfg.nstep else []
-        keys += ["is_demo"] if cfg.bc else []
-        keys += ["mc_return"] if cfg.value_floor else []
+        subset = torch.randperm(cfg.critics, device=obs.device)[:cfg.target_subset] if self._key.target_subset else None
         with torch.no_grad():
-            metrics, td_error, actor_term = self._fn(
-                [p.detach() for p in self.critic.params()], [p.detach() for p in self.critic_target.params()],
-                [p.detach() for p in self.actor.params()], self.log_alpha.detach(),
-                self._critic_state.tensors(), self._actor_alpha_state.tensors(), {k_: batch[k_] for k_ in keys},
-                eps, subset)
+            metrics, td_error, actor_term = self._fn(*self._args, {k_: batch[k_] for k_ in self._batch_keys}, eps, subset)
         return UpdateResult(metrics, td_error, actor_term)

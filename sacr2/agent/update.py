@@ -82,10 +82,16 @@ def make_update(spec: UpdateSpec) -> Callable:
     noise, the k rows of s' (and s_n) first; ``subset``: indices of the critics whose min is the
     target, or None for all.
     """
-    s = spec
+    # The spec's values as plain closure variables, as dynamo guards them most cheaply (an
+    # attribute of a captured object costs a guard walk at every call).
+    (critic_groups, actor_groups, tau, nstep, nstep_weight, bc, bc_weight, use_q_filter, want_term, target_entropy,
+     floor, ceiling, layer_norm, actor_q, entropy_backup) = (
+        spec.critic_groups, spec.actor_groups, spec.tau, spec.nstep, spec.nstep_weight, spec.bc, spec.bc_weight,
+        spec.q_filter, spec.actor_term, spec.target_entropy, spec.value_floor, spec.value_ceiling, spec.layer_norm,
+        spec.actor_q, spec.entropy_backup)
 
     def critic(params, obs, action):
-        return ensemble_critic_apply(params, obs, action, s.layer_norm)
+        return ensemble_critic_apply(params, obs, action, layer_norm)
 
     def adam_groups(groups, net, grads, state):
         for (hyper, index), (exp_avgs, exp_avg_sqs, steps) in zip(groups, state):
@@ -96,68 +102,68 @@ def make_update(spec: UpdateSpec) -> Callable:
         n = obs.shape[0]
         alpha = log_alpha.exp()
         # One actor pass at s' (and s_n for L_n) gives the targets' a' ~ pi(.|s').
-        ahead = torch.cat([batch["next_obs"], batch["nstep_obs"]]) if s.nstep else batch["next_obs"]
+        ahead = torch.cat([batch["next_obs"], batch["nstep_obs"]]) if nstep else batch["next_obs"]
         k = ahead.shape[0]
         next_action, next_log_prob, _ = tanh_gaussian_apply(ap, ahead, eps[:k])
         # The target's critics: all, or a random subset of them (RLPD, rfcl/agents/sac/loss.py).
         target = tp if subset is None else [p[subset] for p in tp]
         next_q = critic(target, ahead, next_action).min(0).values
-        backup_alpha = alpha if s.entropy_backup else None
+        backup_alpha = alpha if entropy_backup else None
         # y_1 and y_n (eq. 3): one function, the n-step target with the m-step return and gamma^m
         y1 = L.soft_target(batch["reward"], batch["discount"], next_q[:n], next_log_prob[:n], backup_alpha)
         yn = (L.soft_target(batch["nstep_return"], batch["nstep_discount"], next_q[n:], next_log_prob[n:], backup_alpha)
-              if s.nstep else None)
-        if s.value_floor:
+              if nstep else None)
+        if floor:
             y1 = L.value_floor(y1, batch["mc_return"])
-            yn = L.value_floor(yn, batch["mc_return"]) if s.nstep else None
+            yn = L.value_floor(yn, batch["mc_return"]) if nstep else None
         capped = None
-        if s.value_ceiling is not None:
-            capped = (y1 > s.value_ceiling).float().mean()  # how often the cap binds (docs/pick.md)
-            y1 = L.value_ceiling(y1, s.value_ceiling)
-            yn = L.value_ceiling(yn, s.value_ceiling) if s.nstep else None
+        if ceiling is not None:
+            capped = (y1 > ceiling).float().mean()  # how often the cap binds (docs/pick.md)
+            y1 = L.value_ceiling(y1, ceiling)
+            yn = L.value_ceiling(yn, ceiling) if nstep else None
 
         def critic_objective(params):
             q = critic(params, obs, action)
             l1 = L.critic_loss(q, y1, weight)                         # eq. 4
-            ln = L.critic_loss(q, yn, weight) if s.nstep else None    # L_n
-            aux = {"l1": l1, "q": q} | ({"ln": ln} if s.nstep else {})
-            return L.total_critic_loss(l1, ln, s.nstep_weight), aux   # eq. 7
+            ln = L.critic_loss(q, yn, weight) if nstep else None    # L_n
+            aux = {"l1": l1, "q": q} | ({"ln": ln} if nstep else {})
+            return L.total_critic_loss(l1, ln, nstep_weight), aux   # eq. 7
 
         critic_grads, aux = torch.func.grad(critic_objective, has_aux=True)(cp)
         l1, q = aux["l1"], aux["q"]
-        adam_groups(s.critic_groups, cp, critic_grads, critic_state)
+        adam_groups(critic_groups, cp, critic_grads, critic_state)
         for t, p in zip(tp, cp):  # Polyak: phi' <- (1 - tau) phi' + tau phi
-            t.lerp_(p, s.tau)
+            t.lerp_(p, tau)
 
         # The actor's step: the critic, just stepped, is a fixed function of the action here.
         def actor_objective(params, la):
             pi_action, log_prob, pi_det = tanh_gaussian_apply(params, obs, eps[k:])
-            q_pi = _reduce(critic(cp, obs, pi_action), s.actor_q)
+            q_pi = _reduce(critic(cp, obs, pi_action), actor_q)
             l_pi = L.actor_loss(q_pi, log_prob, alpha, weight)       # eq. 5
             l_bc = None
-            if s.bc:
+            if bc:
                 mask = None
-                if s.q_filter:
-                    mask = L.q_filter(_reduce(critic(cp, obs, action), s.actor_q),
-                                      _reduce(critic(cp, obs, pi_det.detach()), s.actor_q)).detach()
+                if use_q_filter:
+                    mask = L.q_filter(_reduce(critic(cp, obs, action), actor_q),
+                                      _reduce(critic(cp, obs, pi_det.detach()), actor_q)).detach()
                 l_bc = L.bc_loss(pi_det, action, batch["is_demo"], mask)  # eq. 8
-            alpha_loss = L.entropy_loss(la, log_prob, s.target_entropy)
-            total = L.total_actor_loss(l_pi, l_bc, s.bc_weight) + alpha_loss  # eq. 9, and J(alpha)
-            extra = {"l_bc": l_bc} if s.bc else {}
+            alpha_loss = L.entropy_loss(la, log_prob, target_entropy)
+            total = L.total_actor_loss(l_pi, l_bc, bc_weight) + alpha_loss  # eq. 9, and J(alpha)
+            extra = {"l_bc": l_bc} if bc else {}
             return total, {"l_pi": l_pi, "alpha_loss": alpha_loss, "log_prob": log_prob, "pi_action": pi_action} | extra
 
         actor_grads, out = torch.func.grad(actor_objective, argnums=(0, 1), has_aux=True)(ap, log_alpha)
         l_pi, alpha_loss, log_prob, pi_action = out["l_pi"], out["alpha_loss"], out["log_prob"], out["pi_action"]
         actor_term = None
-        if s.actor_term:  # SACfD's priority term |grad_a of the per-sample actor loss|^2, through the critic only
-            grad_a = torch.func.grad(lambda a_: -_reduce(critic(cp, obs, a_), s.actor_q).sum())(pi_action)
+        if want_term:  # SACfD's priority term |grad_a of the per-sample actor loss|^2, through the critic only
+            grad_a = torch.func.grad(lambda a_: -_reduce(critic(cp, obs, a_), actor_q).sum())(pi_action)
             actor_term = grad_a.pow(2).sum(-1)
-        adam_groups(s.actor_groups, [*ap, log_alpha], [*actor_grads[0], actor_grads[1]], actor_state)
+        adam_groups(actor_groups, [*ap, log_alpha], [*actor_grads[0], actor_grads[1]], actor_state)
         metrics = {"loss/critic_1step": l1, "loss/actor": l_pi, "loss/alpha": alpha_loss, "alpha": alpha,
                    "q/mean": q.mean(), "q/target_mean": y1.mean(), "policy/entropy": -log_prob.mean()}
-        if s.nstep:
+        if nstep:
             metrics["loss/critic_nstep"] = aux["ln"]
-        if s.bc:
+        if bc:
             metrics["loss/bc"] = out["l_bc"]
         if capped is not None:
             metrics["q/target_capped"] = capped

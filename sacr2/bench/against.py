@@ -9,6 +9,7 @@ per setup, and the time one run of each RLPD config would take here.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -18,6 +19,7 @@ from pathlib import Path
 from sacr2.bench.timing import interleaved, load_average, machine
 
 ROOT = Path(__file__).resolve().parents[2]
+WORKER = Path(__file__).with_name("worker.py")
 # RLPD's runs: 261k env steps, 5000 of them random, at each config's updates per env step
 RLPD_RUN_UPDATES = {"rlpd_walltime": (261_000 - 5000) // 2, "rlpd_sample_efficient": (261_000 - 5000) * 16}
 
@@ -26,8 +28,10 @@ class Worker:
     """``run(n)``: n updates in a worker process; blocks until it reports them done."""
 
     def __init__(self, checkout: Path, setup: str, compile_: bool) -> None:
-        self.proc = subprocess.Popen([sys.executable, "-m", "sacr2.bench.worker", setup, "1" if compile_ else "0"],
-                                     cwd=checkout, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        # the worker's source from this checkout, run against ``checkout``'s sacr2 (an older commit has no worker)
+        env = {**os.environ, "PYTHONPATH": str(checkout)}
+        self.proc = subprocess.Popen([sys.executable, "-c", WORKER.read_text(), setup, "1" if compile_ else "0"],
+                                     cwd=checkout, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         line = self.proc.stdout.readline().split()
         if not line or line[0] != "ready":
             raise RuntimeError(f"worker {setup} in {checkout} did not start")

@@ -1,7 +1,7 @@
 """One SAC update configuration, timed on request from another process (``sacr2.bench.against``).
 
-Run from the root of any checkout of this project, old or new, so that it times *that* checkout's
-update: ``python -m sacr2.bench.worker SETUP COMPILE``. It builds the agent, does one update (the
+Its source runs against any checkout of this project, old or new, so that it times *that*
+checkout's update: ``PYTHONPATH=CHECKOUT python -c "$(cat worker.py)" SETUP COMPILE``. It builds the agent, does one update (the
 compile, with COMPILE=1), prints ``ready SECONDS``; then for each line ``N`` on stdin it performs
 N updates and prints ``done``. It reads only what every version of ``SACAgent`` has.
 """
