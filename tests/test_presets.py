@@ -6,7 +6,7 @@ import yaml
 
 from test_cli import ROOT, run_cli
 
-PRESETS = ["sac", "sac_demo", "sacfd", "sacbc", "sqil", "sacr2", "sac_demo_star", "sacr2_star"]
+PRESETS = ["sac", "sac_demo", "sacfd", "sacbc", "sqil", "sacr2", "sac_demo_star", "sacr2_star", "rlpd"]
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +41,9 @@ def test_presets_are_compositions(sweep):
     assert cfg["sacbc"]["algo"]["reset_to_demo"] == 0.1
     assert cfg["sqil"]["algo"]["rewards"]["scheme"] == "sqil" and cfg["sqil"]["buffer"]["demo_fraction"] == 0.5
     assert cfg["sacr2"]["algo"]["rewards"]["scheme"] == "sacr2"
+    rlpd = cfg["rlpd"]  # on SAC, not on SAC+Demo: no PER, pre-training or L2 (tests/test_rlpd.py has its values)
+    assert rlpd["buffer"]["kind"] == "two" and not rlpd["buffer"]["per"]["enabled"]
+    assert rlpd["algo"]["pretrain_updates"] == 0 and rlpd["algo"]["l2"] == 0 and rlpd["algo"]["critics"] == 10
     for star, base in [("sac_demo_star", "sac_demo"), ("sacr2_star", "sacr2")]:
         a, b = cfg[star]["algo"], cfg[base]["algo"]
         assert a["nstep"]["enabled"] and a["bc"]["enabled"]
