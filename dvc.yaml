@@ -1,5 +1,6 @@
 # The reproduction as a pipeline: demos -> training runs per experiment -> figures.
-# `dvc repro` rebuilds what changed; parameters come from params.yaml and conf/.
+# `dvc repro` rebuilds what changed; parameters come from params.yaml and conf/. The commands run
+# the project's .venv (make setup), so `.venv/bin/dvc repro` works without activating it.
 vars:
   - params.yaml
 stages:
@@ -9,7 +10,7 @@ stages:
     # training run with demo=planner finds this file and reuses it instead of planning again.
     foreach: ${tasks}
     do:
-      cmd: python -m sacr2.demos task=${key} demo=planner demo.count=${demo_count} progress=false
+      cmd: .venv/bin/python -m sacr2.demos task=${key} demo=planner demo.count=${demo_count} progress=false
       deps:
         - sacr2/demos
         - sacr2/planning
@@ -36,7 +37,7 @@ stages:
     foreach: ${experiments}
     do:
       cmd: >-
-        python -m sacr2 -m +experiment=${key} seed=${seeds}
+        .venv/bin/python -m sacr2 -m +experiment=${key} seed=${seeds}
         hydra/launcher=${launcher} hydra.sweep.dir=multirun/${key} logger.progress=false ${train_args}
       deps:
         - sacr2
@@ -55,7 +56,7 @@ stages:
     # experiment's runs, so each depends on all of multirun/ (train@* writes inside it).
     foreach: ${figures}
     do:
-      cmd: python -m sacr2.figures ${item} --out docs/results
+      cmd: .venv/bin/python -m sacr2.figures ${item} --out docs/results
       deps:
         - sacr2/figures
         - multirun
