@@ -96,8 +96,8 @@ def test_a_fresh_clone_is_a_dvc_project_whose_demo_stage_runs(clone):
     params.write_text(params.read_text().replace(f"demo_count: {PARAMS['demo_count']} ", "demo_count: 10 ", 1))
     ran = dvc(clone, "repro", "demos@reach")
     assert ran.returncode == 0, (ran.stdout + ran.stderr)[-4000:]
-    stem = clone / "outputs" / "demos" / f"{PARAMS['tasks']['reach']}_n10_s0"
-    assert stem.with_suffix(".h5").is_file() and stem.with_suffix(".json").is_file()
+    stem = f"{PARAMS['tasks']['reach']}_n10_s0"
+    assert all((clone / "outputs" / "demos" / f"{stem}.{ext}").is_file() for ext in ("h5", "json"))
     assert untracked_or_modified(clone) == ["dvc.lock", "params.yaml"]
     # its out is the dep train@no_demos reads: the dry run now reaches the training sweep
     dry = dvc(clone, "repro", "--dry", "train@no_demos")
