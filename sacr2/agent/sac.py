@@ -3,7 +3,7 @@ critic ensemble of RLPD (Ball et al. 2023).
 
 ``SACAgent`` holds the networks, their target and the optimisers' state, and runs one update per
 call: ``sacr2.agent.update`` (the equations, written once), eagerly or compiled. A batch has the
-fields of the transition schema (``sacr2.episode``) plus ``weight``; the update returns tensors
+fields of the transition schema (``sacr2.transition``) plus ``weight``; the update returns tensors
 only, so the training loop never waits on the host in the hot path.
 """
 from __future__ import annotations
