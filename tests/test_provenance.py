@@ -79,3 +79,16 @@ def test_an_unreadable_file_is_kept_not_overwritten(repo, tmp_path, text):
     P.record_provenance(run, 0)
     assert (run / (P.PROVENANCE + ".unreadable")).read_text() == text
     assert [e["start_update"] for e in P.read_provenance(run)] == [0]
+
+
+def test_entry_names_the_cpu_and_the_isa_the_kernels_ran_on():
+    import torch
+
+    got = P.entry(0)["cpu"]
+    assert got["isa"] == torch.backends.cpu.get_cpu_capability()
+    with open("/proc/cpuinfo") as f:
+        text = f.read()
+    assert got["model"] and got["model"] in text
+    flags = set(next(line for line in text.splitlines() if line.startswith("flags")).split(":", 1)[1].split())
+    assert got["flags"] == [f for f in P.VECTOR_FLAGS if f in flags] and got["flags"]
+

@@ -3,7 +3,8 @@
 Each entry holds the git commit of the source tree, the source files that differed from it (the
 paths under :data:`SOURCE` with uncommitted changes: a run from such a tree is not reproducible from
 the commit alone), the updates the process started from (0, or where a resume picked up), and the
-versions of the packages that decide the numbers. Result records copy the file
+versions of the packages that decide the numbers, and the CPU: a record reproduces exactly on
+the CPU kind it was made on, and the vector ISA decides which kernels ran. Result records copy the file
 (:mod:`sacr2.figures.archive`), so that records made in different sessions can be traced to their code.
 """
 from __future__ import annotations
@@ -46,10 +47,35 @@ def source_version() -> dict[str, Any]:
     return {"commit": commit, "modified": modified}
 
 
+# The /proc/cpuinfo flags that decide which float kernels the numeric libraries pick.
+VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "f16c", "avx512f", "avx512bw", "avx512vl", "avx512_vnni",
+                "avx512_bf16", "amx_tile")
+
+
+def cpu() -> dict[str, Any]:
+    """``{model, isa, flags}``: the CPU's model name, the ISA level ATen dispatches to
+    (``torch.backends.cpu.get_cpu_capability``) and which of :data:`VECTOR_FLAGS` it has."""
+    import torch
+
+    model, flags = platform.processor() or platform.machine(), set()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name") and model in ("", platform.processor(), platform.machine()):
+                    model = line.split(":", 1)[1].strip()
+                elif line.startswith("flags"):
+                    flags = set(line.split(":", 1)[1].split())
+                    break
+    except OSError:
+        pass
+    return {"model": model, "isa": torch.backends.cpu.get_cpu_capability(),
+            "flags": [f for f in VECTOR_FLAGS if f in flags]}
+
+
 def entry(start_update: int) -> dict[str, Any]:
     """This process's provenance entry."""
     return {**source_version(), "start_update": int(start_update), "python": platform.python_version(),
-            "packages": {p: _version(p) for p in PACKAGES}}
+            "packages": {p: _version(p) for p in PACKAGES}, "cpu": cpu()}
 
 
 def read_provenance(run_dir: str | Path) -> list[dict[str, Any]]:
