@@ -14,6 +14,7 @@ seed: 0
 device: cpu                 # cpu | cuda
 resume: null                # a run folder to continue (sacr2/train/checkpoint.py)
 torch_threads: 1            # the update is op-dispatch bound: one thread is fastest on small nets
+numerics: native            # native | portable: kernels pinned to x86-64 AVX2 (docs/numerics.md)
 flush_denormal: true        # CPU: denormal floats become zero; without it updates slow ~4x as a run ages (README, Speed)
 
 train:

@@ -53,6 +53,7 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": NON_NEGATIVE_INT,
     "torch_threads": POSITIVE_INT,
     "flush_denormal": BOOL,
+    "numerics": one_of("native", "portable"),
     "algo.gamma": OPEN_UNIT,
     "algo.tau": OPEN_UNIT,
     "algo.lr_actor": POSITIVE,

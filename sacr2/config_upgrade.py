@@ -14,6 +14,7 @@ from typing import Any
 # without one reads as if it had that value. Only where its parent node exists (a config of
 # demo=none has no demo.planner, and gets none).
 ADDED: dict[str, Any] = {
+    "numerics": "native",
     "demo.planner.goal_depth": None,
     "demo.planner.goal_samples": 1,
     "algo.value_floor": False,
@@ -40,7 +41,7 @@ def upgrade_flat(flat: Mapping[str, Any]) -> dict[str, Any]:
             for key in new:
                 out.setdefault(key, value)
     for key, value in ADDED.items():
-        parent = key.rsplit(".", 1)[0] + "."
+        parent = key.rsplit(".", 1)[0] + "." if "." in key else ""   # "": the root, always there
         if key not in out and any(k.startswith(parent) for k in out):
             out[key] = value
     return out
