@@ -18,6 +18,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from sacr2 import numerics
 from sacr2.config import ConfigError, config_keys, validate
 from sacr2.config_upgrade import upgrade
 from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
@@ -88,6 +89,7 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
     saved = OmegaConf.create(upgrade(OmegaConf.load(config)))  # a folder made before some keys existed
     cfg = resume_config(saved, list(overrides), run_dir)
     validate(cfg)
+    numerics.apply(cfg.numerics)
     with hold_run_folder(path):
         checkpoint = load_checkpoint(path / CHECKPOINT)
         if cfg.budget.updates != saved.budget.updates:  # the folder's config says what its data is
@@ -173,6 +175,7 @@ def hydra_main(cfg: DictConfig) -> None:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         check_config(cfg)
+        numerics.apply(cfg.numerics)  # before the first tensor operation: the libraries read it once
         with hold_run_folder(run_dir):
             # A folder with a checkpoint resumes (a requeued job), if the run is of this config.
             checkpoint = load_checkpoint(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).is_file() else None

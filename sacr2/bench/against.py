@@ -27,9 +27,10 @@ RLPD_RUN_UPDATES = {"rlpd_walltime": (261_000 - 5000) // 2, "rlpd_sample_efficie
 class Worker:
     """``run(n)``: n updates in a worker process; blocks until it reports them done."""
 
-    def __init__(self, checkout: Path, setup: str, compile_: bool) -> None:
+    def __init__(self, checkout: Path, setup: str, compile_: bool, env: dict[str, str | None] | None = None) -> None:
+        """``env``: variables to set (a value) or unset (None) for this worker, over this process's."""
         # the worker's source from this checkout, run against ``checkout``'s sacr2 (an older commit has no worker)
-        env = {**os.environ, "PYTHONPATH": str(checkout)}
+        env = {k: v for k, v in {**os.environ, **(env or {}), "PYTHONPATH": str(checkout)}.items() if v is not None}
         self.proc = subprocess.Popen([sys.executable, "-c", WORKER.read_text(), setup, "1" if compile_ else "0"],
                                      cwd=checkout, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         line = self.proc.stdout.readline().split()
@@ -42,6 +43,12 @@ class Worker:
         self.proc.stdin.flush()
         if self.proc.stdout.readline().strip() != "done":
             raise RuntimeError("worker died")
+
+    def digest(self) -> str:
+        """A hash of the worker's agent parameters as they stand."""
+        self.proc.stdin.write("digest\n")
+        self.proc.stdin.flush()
+        return self.proc.stdout.readline().strip()
 
     def close(self) -> None:
         self.proc.stdin.close()

@@ -3,7 +3,7 @@
 Its source runs against any checkout of this project, old or new, so that it times *that*
 checkout's update: ``PYTHONPATH=CHECKOUT python -c "$(cat worker.py)" SETUP COMPILE``. It builds the agent, does one update (the
 compile, with COMPILE=1), prints ``ready SECONDS``; then for each line ``N`` on stdin it performs
-N updates and prints ``done``. It reads only what every version of ``SACAgent`` has.
+N updates and prints ``done``; for a line ``digest``, a hash of the agent's parameters. It reads only what every version of ``SACAgent`` has.
 """
 from __future__ import annotations
 
@@ -65,6 +65,14 @@ def main() -> None:
     print(f"ready {time.perf_counter() - start:.2f}", flush=True)
     i = 1
     for line in sys.stdin:
+        if line.strip() == "digest":  # the parameters' bytes, to tell whether two rows computed alike
+            import hashlib
+
+            h = hashlib.sha256()
+            for p in agent.parameters():
+                h.update(p.detach().contiguous().numpy().tobytes())
+            print(h.hexdigest()[:16], flush=True)
+            continue
         for _ in range(int(line)):
             agent.update(pool[i % len(pool)])
             i += 1

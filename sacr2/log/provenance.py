@@ -4,7 +4,8 @@ Each entry holds the git commit of the source tree, the source files that differ
 paths under :data:`SOURCE` with uncommitted changes: a run from such a tree is not reproducible from
 the commit alone), the updates the process started from (0, or where a resume picked up), and the
 versions of the packages that decide the numbers, and the CPU: a record reproduces exactly on
-the CPU kind it was made on, and the vector ISA decides which kernels ran. Result records copy the file
+the CPU kind it was made on, and the vector ISA decides which kernels ran; and the numerics
+mode (:mod:`sacr2.numerics`) with what the libraries made of it. Result records copy the file
 (:mod:`sacr2.figures.archive`), so that records made in different sessions can be traced to their code.
 """
 from __future__ import annotations
@@ -16,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from sacr2 import numerics
 
 PROVENANCE = "provenance.yaml"
 ROOT = Path(__file__).resolve().parents[2]
@@ -75,7 +78,7 @@ def cpu() -> dict[str, Any]:
 def entry(start_update: int) -> dict[str, Any]:
     """This process's provenance entry."""
     return {**source_version(), "start_update": int(start_update), "python": platform.python_version(),
-            "packages": {p: _version(p) for p in PACKAGES}, "cpu": cpu()}
+            "packages": {p: _version(p) for p in PACKAGES}, "cpu": cpu(), "numerics": numerics.describe()}
 
 
 def read_provenance(run_dir: str | Path) -> list[dict[str, Any]]:

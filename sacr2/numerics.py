@@ -1,0 +1,111 @@
+"""Which float kernels a run uses: this CPU's best (``numerics=native``), or the same ones on any
+x86-64 CPU with AVX2 (``numerics=portable``), so that a record made on one CPU kind reproduces on
+another (docs/numerics.md).
+
+Four libraries pick their code by the CPU they find; each is capped (at x86-64-v3, AVX2 + FMA, where
+the library allows it on every vendor):
+
+- ATen's eager kernels (``ATEN_CPU_CAPABILITY``), which inductor's vector ISA also follows;
+- MKL's BLAS and vector maths, under conditional numerical reproducibility (``MKL_CBWR``). MKL
+  honours an ISA branch (AVX2, SSE4_2, ...) on Intel CPUs only: elsewhere it falls back to its
+  AUTO branch (oneMKL developer guide, "Getting Started with Conditional Numerical
+  Reproducibility"; measured on an AMD EPYC: ``mkl_serv_cbwr_get`` reports AUTO for both). The
+  one branch that holds on every vendor's x86-64 is COMPATIBLE (SSE2); STRICT also pins the few
+  functions that CNR alone leaves free;
+- oneDNN (``ONEDNN_MAX_CPU_ISA``);
+- the C++ that inductor compiles for ``algo.compile``: ``-march=native`` by default, so that the
+  compiler's own vectorisation and FMA contraction follow the machine.
+
+Each of them reads its setting once, when the process first needs it, so ``apply`` must run
+before the first tensor operation of the process. The simulator (SAPIEN/PhysX) has no such switch.
+"""
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from sacr2.config import ConfigError
+
+MODES = ("native", "portable")
+PORTABLE_ENV = {"ATEN_CPU_CAPABILITY": "avx2", "MKL_CBWR": "COMPATIBLE,STRICT", "ONEDNN_MAX_CPU_ISA": "AVX2"}
+PORTABLE_MARCH = "x86-64-v3"  # the x86-64 psABI level with AVX2, FMA, BMI2: what ``avx2`` means to gcc
+PORTABLE_SIMDLEN = 256
+ATEN_ISA = "AVX2"  # torch.backends.cpu.get_cpu_capability() once capped
+
+
+def _cpu_flags() -> set[str]:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    return set(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    return set()
+
+
+def apply(mode: str) -> None:
+    """Set this process's kernels for ``mode`` (``numerics``); ``native`` changes nothing.
+
+    Raises ConfigError if the CPU lacks AVX2 or FMA, or if the process already chose its kernels
+    otherwise (a tensor operation ran before, under another mode).
+    """
+    if mode not in MODES:
+        raise ConfigError(f"numerics={mode!r} is invalid: expected one of {', '.join(MODES)}")
+    if mode == "native":
+        return
+    missing = {"avx2", "fma"} - _cpu_flags()
+    if missing:
+        raise ConfigError(f"numerics=portable pins x86-64 AVX2 kernels, and this CPU lacks {', '.join(sorted(missing))}; "
+                          "use numerics=native")
+    os.environ.update(PORTABLE_ENV)  # environment: also what the env workers and compile workers inherit
+    import torch
+    import torch._inductor.config as inductor
+
+    inductor.cpp.march = PORTABLE_MARCH
+    inductor.cpp.simdlen = PORTABLE_SIMDLEN
+    isa = torch.backends.cpu.get_cpu_capability()
+    torch.ones(2, 2) @ torch.ones(2, 2)  # MKL reads MKL_CBWR on its first call: this one, or an earlier
+    mkl = mkl_branch()
+    if isa != ATEN_ISA or (mkl is not None and mkl.split(",")[0] != PORTABLE_ENV["MKL_CBWR"].split(",")[0]):
+        raise ConfigError(f"numerics=portable: this process already runs ATen {isa} and MKL {mkl} kernels (a tensor "
+                          "operation ran before the mode was set, e.g. an earlier job of a sequential sweep with "
+                          "numerics=native); run each mode in its own process")
+
+
+def describe() -> dict[str, Any]:
+    """This process's settings as a provenance entry records them: the mode they amount to, the
+    variables of :data:`PORTABLE_ENV` as set, and inductor's ``-march``."""
+    import torch._inductor.config as inductor
+
+    env = {k: os.environ.get(k) for k in PORTABLE_ENV}
+    mkl = mkl_branch()
+    portable = env == PORTABLE_ENV and inductor.cpp.march == PORTABLE_MARCH and mkl in (None, PORTABLE_ENV["MKL_CBWR"])
+    return {"mode": "portable" if portable else "native", "env": env, "inductor_march": inductor.cpp.march or "native",
+            "mkl_branch": mkl}
+
+
+# MKL's CNR branch codes (mkl_cbwr.h), the ones a run can meet
+_MKL_BRANCHES = {0: "OFF", 1: "OFF", 2: "AUTO", 3: "COMPATIBLE", 4: "SSE2", 6: "SSSE3", 7: "SSE4_1", 8: "SSE4_2",
+                 9: "AVX", 10: "AVX2", 12: "AVX512", 14: "AVX512_E1"}
+_MKL_STRICT = 0x10000
+
+
+def mkl_branch() -> str | None:
+    """The CNR branch MKL runs (what it made of ``MKL_CBWR``, e.g. AUTO where the CPU is not
+    Intel's), read from torch's bundled MKL; None where torch has no MKL. Call it after the
+    first matrix product: MKL reads ``MKL_CBWR`` then."""
+    import ctypes
+    from pathlib import Path
+
+    import torch
+
+    try:
+        lib = ctypes.CDLL(str(Path(torch.__file__).parent / "lib" / "libtorch_cpu.so"))
+        get = lib.mkl_serv_cbwr_get
+    except (OSError, AttributeError):
+        return None
+    get.argtypes, get.restype = [ctypes.c_int], ctypes.c_int
+    code = get(-1)  # MKL_CBWR_ALL: the branch and the STRICT bit
+    name = _MKL_BRANCHES.get(code & ~_MKL_STRICT, str(code & ~_MKL_STRICT))
+    return name + (",STRICT" if code & _MKL_STRICT else "")
