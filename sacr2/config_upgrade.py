@@ -10,26 +10,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-# Keys added after runs were made, with the value that gives those runs' behaviour: a config
-# without one reads as if it had that value. Only where its parent node exists (a config of
-# demo=none has no demo.planner, and gets none).
-ADDED: dict[str, Any] = {
-    "numerics": "native",
-    "demo.planner.goal_depth": None,
-    "demo.planner.goal_samples": 1,
-    "algo.value_floor": False,
-    "algo.value_ceiling": None,
-    "algo.critics": 2,
-    "algo.layer_norm": False,
-    "algo.target_subset": None,
-    "algo.actor_q": "min",
-    "algo.entropy_backup": True,
-    "algo.updates_per_round": 1,
-    "algo.target_entropy_per_dim": -1.0,
-}
-# Keys split into several: each successor takes the old key's value (one hidden-layer list, then
-# one for the actor and one for the critics).
-SPLIT: dict[str, tuple[str, ...]] = {"algo.hidden": ("algo.actor_hidden", "algo.critic_hidden")}
+from sacr2.keys import KEYS, NEW
+
+# Keys added after runs were made, with the value that gives those runs' behaviour (each key's
+# ``older``, sacr2.keys): a config without one reads as if it had that value. Only where its parent
+# node exists (a config of demo=none has no demo.planner, and gets none).
+ADDED: dict[str, Any] = {key: k.older for key, k in KEYS.items() if k.older is not NEW}
+# Keys split into several: each successor (a key whose ``was`` names the old one) takes the old
+# key's value (one hidden-layer list, then one for the actor and one for the critics).
+SPLIT: dict[str, tuple[str, ...]] = {
+    old: tuple(key for key, k in KEYS.items() if k.was == old)
+    for old in dict.fromkeys(k.was for k in KEYS.values() if k.was is not None)}
 
 
 def upgrade_flat(flat: Mapping[str, Any]) -> dict[str, Any]:

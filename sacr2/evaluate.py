@@ -29,8 +29,9 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from sacr2.config import BOOL, NON_NEGATIVE_INT, POSITIVE_INT, ConfigError
+from sacr2.config import ConfigError
 from sacr2.rollout import Rollout, rollout
+from sacr2.rules import BOOL, NON_NEGATIVE_INT, POSITIVE_INT
 from sacr2.seeding import derive_seed
 
 EVAL_SEED_BASE = 2**31  # above every seed derive_seed gives (31 bits): see the module doc

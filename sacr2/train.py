@@ -24,6 +24,7 @@ from sacr2.agent.compile_choice import choose_compile
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import DemoFileError, obtain_demos
 from sacr2.envs import make_env, obs_act_dims
+from sacr2.keys import AGENT_FIELDS, KEYS
 from sacr2.episode import Episode
 from sacr2.log.checkpoint import save_atomic
 from sacr2.log.metrics import MetricsCSV, RollingRate
@@ -48,20 +49,19 @@ class DivergedError(RuntimeError):
 
 def agent_config(algo: DictConfig, actor_term: bool, updates: int = 0) -> SACConfig:
     """The agent's settings from ``algo`` (a config of today's keys: ``sacr2.config_upgrade``
-    reads older ones); ``updates`` (the run's) decides ``algo.compile=auto``."""
-    return SACConfig(
-        gamma=algo.gamma, tau=algo.tau, lr_actor=algo.lr_actor, lr_critic=algo.lr_critic,
-        lr_alpha=algo.lr_alpha, actor_hidden=list(algo.actor_hidden), critic_hidden=list(algo.critic_hidden),
-        init_alpha=algo.init_alpha, target_entropy=algo.target_entropy,
-        target_entropy_per_dim=algo.target_entropy_per_dim, l2=algo.l2,
-        nstep=algo.nstep.enabled, nstep_weight=algo.nstep.weight,
-        bc=algo.bc.enabled, bc_weight=algo.bc.weight, q_filter=algo.bc.q_filter,
-        actor_term=actor_term, compile=choose_compile(algo.compile, updates)[0],
-        value_floor=algo.value_floor,
-        value_ceiling=None if algo.value_ceiling is None else float(algo.value_ceiling),
-        critics=algo.critics, layer_norm=algo.layer_norm, target_subset=algo.target_subset,
-        actor_q=algo.actor_q, entropy_backup=algo.entropy_backup,
-    )
+    reads older ones): each key that ``sacr2.keys`` declares with a SACConfig field sets it;
+    ``updates`` (the run's) decides ``algo.compile=auto``; ``actor_term``: SACfD's priorities
+    (``buffer.per.sacfd``) need the actor term."""
+    # Plain values: the agent's settings are compared and hashed, which OmegaConf nodes are not.
+    plain = {"algo": OmegaConf.to_container(algo, resolve=True)}
+    fields = {}
+    for key, field in AGENT_FIELDS.items():
+        value = plain
+        for part in key.split("."):
+            value = value[part]
+        convert = KEYS[key].convert
+        fields[field] = convert(value, updates) if convert is not None else value
+    return SACConfig(actor_term=actor_term, **fields)
 
 
 @dataclass

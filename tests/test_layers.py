@@ -98,3 +98,16 @@ def test_the_tasks_build_on_the_planning_library_alone():
     assert offenders == {}
     assert {"sacr2.planning.planner", "sacr2.planning.robot_model"} <= _imports(ROOT / "tasks" / "pick_demo.py")
     assert {"sacr2.planning.planner", "sacr2.planning.robot_model"} <= _imports(ROOT / "tasks" / "reach_demo.py")
+
+
+CONFIG_LAYER = ("sacr2.config", "sacr2.config_upgrade", "sacr2.keys", "sacr2.rules")
+
+
+def test_the_agent_knows_no_config():
+    """The agent takes a SACConfig; which config key feeds which field is sacr2.keys', above it."""
+    offenders = {}
+    for path in sorted((ROOT / "sacr2" / "agent").rglob("*.py")):
+        bad = sorted(n for n in _imports(path) if any(_within(n, c) for c in CONFIG_LAYER))
+        if bad:
+            offenders[_module(path)] = bad
+    assert offenders == {}
