@@ -31,16 +31,6 @@ def _demos(v) -> bool:
     return v not in (None, "none")
 
 
-def _off(v) -> bool:
-    """A flag that is false, or absent from a record made before it existed."""
-    return not v
-
-
-def _unset(v) -> bool:
-    """An option that is null, or absent from a record made before it existed."""
-    return v is None
-
-
 def _positive(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
 
@@ -54,14 +44,15 @@ PICK = {"task.id": "PickCube-v1"}
 SAC_DEMO = {**REACH, "demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
             "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "algo.reset_to_demo": 0.0,
             "algo.nstep.enabled": False, "algo.bc.enabled": False,
-            "algo.value_floor": _off,  # the extension's value floor
-            "algo.value_ceiling": _unset}  # the fig. 2 intervention's ceiling (docs/results.md)
+            # Without the extension's value floor and the fig. 2 intervention's ceiling (docs/results.md):
+            # a record made before those keys reads as these values (sacr2.keys, ``older``).
+            "algo.value_floor": False, "algo.value_ceiling": None}
 SAC_DEMO_STAR = {**SAC_DEMO, "algo.nstep.enabled": True, "algo.bc.enabled": True}
 SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
 # demo=planner_fast: the SACR2 horizon study's demos timed like the agent (docs/horizon.md)
 FAST_DEMOS = {"demo.planner.goal_depth": _positive}
-DEFAULT_DEMOS = {"demo.planner.goal_depth": lambda v: v is None}  # demo=planner has no goal_depth
+DEFAULT_DEMOS = {"demo.planner.goal_depth": None}  # demo=planner's; a config without demo.planner reads as None too
 # The paper's own figures draw the default demos with N their mean length (paper sec. 4), so that
 # drawn from every record (the notebook's default) they leave out the horizon study's runs.
 PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
@@ -69,13 +60,13 @@ PAPER_DEMOS = {**DEFAULT_DEMOS, "algo.rewards.horizon": "auto"}
 # (conf/variant/*_ceiling.yaml); not in the paper.
 CAPPED = {"algo.value_ceiling": 100.0}
 NO_DEMO = {**REACH, "demo.source": "none", "algo.nstep.enabled": False, "algo.bc.enabled": False,
-           "algo.value_floor": _off, "algo.value_ceiling": _unset}
+           "algo.value_floor": False, "algo.value_ceiling": None}
 # RLPD's wall-time config (variant=rlpd_walltime): symmetric sampling, a LayerNorm ensemble with the
 # actor on the members' mean, 16 updates per 32 env steps; not the paper's, beside its learners.
 RLPD_WALLTIME = {"demo.source": _demos, "buffer.kind": "two", "buffer.demo_fraction": 0.5, "buffer.per.enabled": False,
                  "algo.critics": 2, "algo.layer_norm": True, "algo.actor_q": "mean", "algo.entropy_backup": False,
                  "algo.env_steps_per_update": 32, "algo.updates_per_round": 16, "algo.nstep.enabled": False,
-                 "algo.bc.enabled": False, "algo.value_ceiling": _unset, **DEFAULT_DEMOS}
+                 "algo.bc.enabled": False, "algo.value_ceiling": None, **DEFAULT_DEMOS}
 NO_DEMO_N = 13  # conf/algo/sac.yaml's horizon_no_demo: N without demos, the default demos' mean length
 PAPER_NO_DEMO = {**NO_DEMO, "algo.rewards.horizon_no_demo": NO_DEMO_N}
 
@@ -159,7 +150,7 @@ def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
 
 def _rlpd_members(task: dict) -> tuple[Member, ...]:
     """RLPD's wall-time config without and with the value floor (+experiment=rlpd, pick_rlpd)."""
-    return (Member("RLPD (wall-time)", {**RLPD_WALLTIME, **task, "algo.value_floor": _off}),
+    return (Member("RLPD (wall-time)", {**RLPD_WALLTIME, **task, "algo.value_floor": False}),
             Member("RLPD (wall-time), value floor", {**RLPD_WALLTIME, **task, "algo.value_floor": True}))
 
 
