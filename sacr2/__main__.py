@@ -18,7 +18,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from sacr2.config import ConfigError, config_keys, validate
+from sacr2.config import ConfigError, check_plain_keys, config_keys, validate
 from sacr2.config_upgrade import upgrade
 from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
     restore_hydra
@@ -241,10 +241,42 @@ def check_group_options(overrides: list[str], conf: Path = CONF) -> None:
                                   f"{', '.join(valid)} (conf/{o.key_or_group}/)")
 
 
+def check_override_keys(overrides: list[str], conf: Path = CONF) -> None:
+    """Refuse a plain ``key=value`` whose key the composed config lacks (``algo.batchsize=3``) in one
+    line naming the nearest valid key; Hydra's struct mode would refuse it in several. Composes the
+    config of the overrides' group options once, and only when a plain key is overridden. A sweep
+    of a group is checked on its first option, as Hydra's first job would be."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except HydraException:
+        return  # Hydra reports a malformed override itself
+    groups, keys = [], []
+    for o in parsed:
+        if o.is_hydra_override():
+            continue
+        if (conf / o.key_or_group.split("@")[0]).is_dir():
+            value = next(iter(o.sweep_iterator())) if o.is_sweep_override() else o.value()
+            groups.append(o.input_line if o.is_delete() else f"{o.get_key_element()}={value}")
+        elif not (o.is_add() or o.is_force_add() or o.is_delete()):
+            keys.append(o.key_or_group)   # + and ++ keys: check_config, inside the job
+    if not keys:
+        return
+    with initialize_config_dir(str(conf), version_base="1.3", job_name="check"):
+        schema = set(config_keys(compose(config_name="config", overrides=groups)))
+    check_plain_keys(keys, schema)
+
+
 def main() -> None:
     sys.argv[1:] = hydra_argv(sys.argv[1:])
     try:
         check_group_options([a for a in sys.argv[1:] if not a.startswith("-")])
+        if not any(a.startswith(("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"))
+                   for a in sys.argv[1:]):   # another config than conf/config.yaml: Hydra's own check
+            check_override_keys([a for a in sys.argv[1:] if not a.startswith("-")])
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)

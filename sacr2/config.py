@@ -57,15 +57,26 @@ def config_keys(cfg: DictConfig | dict, prefix: str = "") -> Iterator[str]:
             yield from config_keys(value, key + ".")
 
 
-def check_added_keys(added: Collection[str], schema: Collection[str]) -> None:
+def check_added_keys(added: Collection[str], schema: Collection[str],
+                     optional: Collection[str] = OPTIONAL_KEYS) -> None:
     """Refuse a key added with ``+``/``++`` that is neither in ``schema`` (the keys of the config
-    composed without the additions) nor optional, naming the nearest valid key."""
-    valid = set(schema) | set(OPTIONAL_KEYS)
+    composed without the additions) nor ``optional``, naming the nearest valid key."""
+    valid = set(schema) | set(optional)
     for key in added:
         if key not in valid:
             near = difflib.get_close_matches(key, sorted(valid), n=1)
             hint = f"; the nearest valid key is {near[0]}" if near else ""
             raise ConfigError(f"{key} is not a key of the config{hint}")
+
+
+def check_plain_keys(keys: Collection[str], schema: Collection[str]) -> None:
+    """Refuse a key overridden without ``+`` that is not in ``schema`` (the keys of the composed
+    config: what Hydra's struct mode allows), naming the nearest valid key, or, for an optional
+    key, the ``+`` that adds it."""
+    for key in keys:
+        if key in OPTIONAL_KEYS and key not in schema:
+            raise ConfigError(f"{key} is set by no config file here: add it with +{key}=VALUE")
+    check_added_keys(keys, set(schema) - set(OPTIONAL_KEYS), optional=())
 
 
 def _check_box(low: Any, high: Any) -> None:

@@ -77,7 +77,12 @@ def test_recording_has_curves_and_a_rollout(smoke_run):
 
 @pytest.mark.parametrize("args, needle", [
     (["algo=nope"], "algo"),
-    (["algo.batchsize=3"], "batchsize"),
+    # a plain key the config lacks (Hydra's struct mode would refuse it in several lines)
+    (["algo.batchsize=3"], "error: algo.batchsize is not a key of the config; the nearest valid key is algo.batch_size"),
+    (["-m", "algo=sac,sacr2", "algo.nstep.m=3"], "error: algo.nstep.m is not a key of the config; "
+                                                 "the nearest valid key is algo.nstep.n"),
+    (["task.render_backend=cpu"], "error: task.render_backend is set by no config file here: "
+                                  "add it with +task.render_backend=VALUE"),
     (["algo.batch_size=-1"], "algo.batch_size=-1"),
     (["demo.ratio=1.5"], "demo.ratio=1.5"),
     (["buffer=two", "buffer.demo_fraction=2"], "buffer.demo_fraction=2"),
@@ -99,7 +104,7 @@ def test_bad_config_is_one_clear_line(args, needle, tmp_path):
     assert proc.returncode != 0
     assert needle in proc.stderr
     assert "Traceback" not in proc.stderr
-    if args[0] not in ("algo.batchsize=3", "algo=nope"):  # those two: Hydra's own few lines
+    if args[0] != "algo=nope":  # Hydra's own few lines
         assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "run" / "metrics.csv").exists()  # stopped before any work
