@@ -259,8 +259,8 @@ def check_override_keys(overrides: list[str], conf: Path = CONF) -> None:
         if o.is_hydra_override():
             continue
         if (conf / o.key_or_group.split("@")[0]).is_dir():
-            value = next(iter(o.sweep_iterator())) if o.is_sweep_override() else o.value()
-            groups.append(o.input_line if o.is_delete() else f"{o.get_key_element()}={value}")
+            groups.append(f"{o.get_key_element()}={next(iter(o.sweep_iterator()))}" if o.is_sweep_override()
+                          else o.input_line)
         elif not (o.is_add() or o.is_force_add() or o.is_delete()):
             keys.append(o.key_or_group)   # + and ++ keys: check_config, inside the job
     if not keys:

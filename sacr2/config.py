@@ -76,7 +76,7 @@ def check_plain_keys(keys: Collection[str], schema: Collection[str]) -> None:
     for key in keys:
         if key in OPTIONAL_KEYS and key not in schema:
             raise ConfigError(f"{key} is set by no config file here: add it with +{key}=VALUE")
-    check_added_keys(keys, set(schema) - set(OPTIONAL_KEYS), optional=())
+    check_added_keys(keys, schema, optional=())
 
 
 def _check_box(low: Any, high: Any) -> None:

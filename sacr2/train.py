@@ -24,8 +24,8 @@ from sacr2.agent.compile_choice import choose_compile
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import DemoFileError, obtain_demos
 from sacr2.envs import make_env, obs_act_dims
-from sacr2.keys import AGENT_FIELDS, KEYS
 from sacr2.episode import Episode
+from sacr2.keys import AGENT_FIELDS, KEYS
 from sacr2.log.checkpoint import save_atomic
 from sacr2.log.metrics import MetricsCSV, RollingRate
 from sacr2.log.progress import progress_bar

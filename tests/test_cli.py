@@ -13,7 +13,7 @@ import torch
 from hydra._internal.utils import get_args_parser
 
 from sacr2.__main__ import hydra_argv
-from sacr2.config import ConfigError, check_added_keys
+from sacr2.config import ConfigError, check_added_keys, check_plain_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 RERUN = Path(sys.executable).with_name("rerun")
@@ -219,3 +219,15 @@ def test_added_keys_are_checked_against_the_schema_and_optional_keys():
         check_added_keys(["algo.nstep.m"], schema)
     with pytest.raises(ConfigError, match=r"^zzz is not a key of the config$"):
         check_added_keys(["zzz"], schema)
+
+
+def test_plain_keys_are_checked_against_the_composed_config():
+    """A plain override sets a key the composed config has, optional ones included where a file
+    sets them (the pick's task.reward_mode); elsewhere an optional key needs its +."""
+    check_plain_keys(["algo.batch_size", "task.reward_mode"], ["algo.batch_size", "task.reward_mode"])
+    with pytest.raises(ConfigError, match=r"^task\.reward_mode is set by no config file here: "
+                                          r"add it with \+task\.reward_mode=VALUE$"):
+        check_plain_keys(["task.reward_mode"], ["algo.batch_size"])
+    with pytest.raises(ConfigError, match=r"^algo\.batchsize is not a key of the config; "
+                                          r"the nearest valid key is algo\.batch_size$"):
+        check_plain_keys(["algo.batchsize"], ["algo.batch_size"])
