@@ -5,5 +5,11 @@ defaults:
 ray:
   init:
     address: auto
+    # The plugin sets an object store size (meant for a cluster it starts itself) unless one is
+    # given, and ray.init refuses any size when it joins a running cluster: null leaves it unset.
+    object_store_memory: null
   remote:
     num_cpus: 1
+    # A worker or node lost mid-run: Ray runs the job again, into its own folder, where it resumes
+    # from its last checkpoint (tests/test_ray_cluster.py). Ray's default, spelled out.
+    max_retries: 3
