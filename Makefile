@@ -6,7 +6,7 @@ PY := .venv/bin/python
 setup:
 	bash scripts/setup.sh
 setup-dev:
-	bash scripts/setup.sh dev,figures,launchers,pipeline,bench
+	bash scripts/setup.sh dev,figures,launchers,ray,pipeline,bench
 run: setup
 	$(PY) -m sacr2 $(ARGS)
 test: setup-dev
