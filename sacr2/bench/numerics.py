@@ -31,6 +31,9 @@ ROWS: dict[str, tuple[str, dict[str, str | None]]] = {
     "march native": ("inductor's C++ for this CPU (-march=native)", {"TORCHINDUCTOR_CPP_MARCH": None}),
 }
 EAGER_ROWS = ("portable", "native", "aten default", "mkl off")
+# Inductor (torch 2.13) cannot build its kernels under ATEN_CPU_CAPABILITY=default: it still emits
+# at::vec code, without the ISA's macros. That row runs eager only.
+COMPILED_ROWS = tuple(row for row in ROWS if row != "aten default")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -43,7 +46,7 @@ def main(argv: list[str] | None = None) -> None:
     try:
         for compile_ in (True, False):
             for row, (_, env) in ROWS.items():
-                if compile_ or row in EAGER_ROWS:
+                if row in (COMPILED_ROWS if compile_ else EAGER_ROWS):
                     workers[row, compile_] = Worker(ROOT, args.setup, compile_, {**PORTABLE, **env})
         names = {f"{row} {'compiled' if c else 'eager'}": w for (row, c), w in workers.items()}
         res = interleaved(names, args.updates, args.rounds, warmup=max(2, args.updates // 10))
