@@ -1,0 +1,4 @@
+- variant=sacr2_star_b1
+- seed=0
+- +experiment=portable
+- logger.rollout_every=2000
