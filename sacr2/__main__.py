@@ -66,8 +66,9 @@ def train(cfg: DictConfig, run_dir: Path, checkpoint: dict | None) -> None:
     for sig, handler in previous.items():
         signal.signal(sig, handler)
     if count.finished:
-        log.info("done: %d updates, %d env steps, %d episodes -> %s",
-                 count.updates, count.env_steps, count.episodes, run_dir)
+        # finished episodes only: the progress line's env steps also count the episodes in flight
+        log.info("done: %d updates, %d episodes of %d env steps -> %s",
+                 count.updates, count.episodes, count.env_steps, run_dir)
         return
     sig = received[0]
     log.info("stopped by %s at %d updates; checkpoint written, resume with resume=%s",
