@@ -28,10 +28,22 @@ HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ab
 SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
 LEARNERS = {"rlpd", "pick_rlpd"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
+CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | CHECKS
+
+
+def test_portable_is_sota_b1s_first_20k_env_steps_in_portable_mode():
+    portable = _compose("+experiment=portable", "variant=sacr2_star_b1")
+    b1 = _compose("+experiment=sota_b1", "variant=sacr2_star_b1")
+    assert portable.hydra.sweeper.params.seed == "0"
+    assert portable.numerics == "portable" and b1.numerics == "native"
+    assert portable.budget.updates * portable.algo.env_steps_per_update == 20000
+    assert portable.algo.compile is True
+    assert _algo_but(portable, "compile") == _algo_but(b1, "compile")
+    assert portable.task == b1.task and portable.demo == b1.demo and portable.buffer == b1.buffer
 
 
 def test_pick_runs_the_five_agents_on_pick_cube_with_the_horizon_studys_bonus():
@@ -78,7 +90,7 @@ def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default
 def test_experiment_variants_compose_over_four_seeds(name):
     cfg = _compose(f"+experiment={name}")
     params = cfg.hydra.sweeper.params
-    assert params.seed == "0,1,2,3"
+    assert params.seed == ("0" if name in CHECKS else "0,1,2,3")  # a check is one run, compared across machines
     for variant in params.variant.split(","):
         run = _compose(f"+experiment={name}", f"variant={variant}")
         assert run.hydra.runtime.choices.variant == variant
