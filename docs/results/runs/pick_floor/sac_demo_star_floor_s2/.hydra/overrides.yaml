@@ -1,0 +1,5 @@
+- variant=sac_demo_star_floor
+- seed=2
+- +experiment=pick_floor
+- algo.compile=True
+- logger.rollout_every=2000
