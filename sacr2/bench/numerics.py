@@ -18,6 +18,8 @@ from sacr2.bench.against import ROOT, Worker
 from sacr2.bench.timing import interleaved, load_average, machine
 from sacr2.numerics import PORTABLE_ENV, PORTABLE_MARCH
 
+# numerics.apply's settings as a worker's environment. Inductor's simdlen (256 there) has no
+# variable; unset, inductor takes its vector ISA from ATEN_CPU_CAPABILITY: AVX2, 256 bits, the same.
 PORTABLE = {**PORTABLE_ENV, "TORCHINDUCTOR_CPP_MARCH": PORTABLE_MARCH}
 NATIVE = {k: None for k in PORTABLE}
 # row: (what it stands for, the variables over PORTABLE; None unsets one)
