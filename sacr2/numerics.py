@@ -22,6 +22,7 @@ before the first tensor operation of the process. The simulator (SAPIEN/PhysX) h
 from __future__ import annotations
 
 import os
+import platform
 from typing import Any
 
 from sacr2.config import ConfigError
@@ -33,15 +34,21 @@ PORTABLE_SIMDLEN = 256
 ATEN_ISA = "AVX2"  # torch.backends.cpu.get_cpu_capability() once capped
 
 
-def _cpu_flags() -> set[str]:
+def cpuinfo() -> tuple[str, set[str]]:
+    """(model name, flags) of the first CPU in /proc/cpuinfo; where it cannot be read, the
+    platform's processor or machine name and no flags."""
+    model, flags = "", set()
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("flags"):
-                    return set(line.split(":", 1)[1].split())
+                if line.startswith("model name") and not model:
+                    model = line.split(":", 1)[1].strip()
+                elif line.startswith("flags"):
+                    flags = set(line.split(":", 1)[1].split())
+                    break
     except OSError:
         pass
-    return set()
+    return model or platform.processor() or platform.machine(), flags
 
 
 def apply(mode: str) -> None:
@@ -54,7 +61,7 @@ def apply(mode: str) -> None:
         raise ConfigError(f"numerics={mode!r} is invalid: expected one of {', '.join(MODES)}")
     if mode == "native":
         return
-    missing = {"avx2", "fma"} - _cpu_flags()
+    missing = {"avx2", "fma"} - cpuinfo()[1]
     if missing:
         raise ConfigError(f"numerics=portable pins x86-64 AVX2 kernels, and this CPU lacks {', '.join(sorted(missing))}; "
                           "use numerics=native")

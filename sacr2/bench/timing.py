@@ -9,6 +9,8 @@ from collections.abc import Callable, Mapping
 
 import torch
 
+from sacr2.numerics import cpuinfo
+
 # A timed implementation: run(n) performs n units of work (updates, env steps).
 Runner = Callable[[int], None]
 
@@ -103,14 +105,7 @@ def paired_costs(rounds: Mapping[str, list[float]], base: str) -> dict[str, floa
 
 
 def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
+    return cpuinfo()[0]
 
 
 def load_average() -> list[float] | None:

@@ -22,7 +22,7 @@ import pandas as pd
 from sacr2.log.provenance import read_provenance
 
 from .archive import KEPT_COLUMNS
-from .runs import METRICS_FILES, FiguresError, read_metrics
+from .runs import METRICS_FILES, FiguresError, metrics_file, one_line_errors, read_metrics
 from .scalars import RECORD, record_text
 
 
@@ -56,11 +56,11 @@ def parting(a: pd.DataFrame, b: pd.DataFrame) -> Parting:
 
 
 def _metrics(folder: Path) -> pd.DataFrame:
-    for name in METRICS_FILES:
-        if (folder / name).is_file():
-            df = read_metrics(folder / name)
-            return df[[c for c in KEPT_COLUMNS if c in df.columns]].astype("int64")
-    raise FiguresError(f"{folder}: no {' or '.join(METRICS_FILES)}")
+    path = metrics_file(folder)
+    if path is None:
+        raise FiguresError(f"{folder}: no {' or '.join(METRICS_FILES)}")
+    df = read_metrics(path)
+    return df[[c for c in KEPT_COLUMNS if c in df.columns]].astype("int64")
 
 
 def _scalars(folder: Path) -> pd.DataFrame | None:
@@ -71,7 +71,10 @@ def _scalars(folder: Path) -> pd.DataFrame | None:
 
 
 def _machine(folder: Path) -> str:
-    entries = read_provenance(folder)
+    try:
+        entries = read_provenance(folder)
+    except ValueError as err:  # not YAML, or not a list of entries: the message names the file
+        raise FiguresError(str(err)) from None
     if not entries:
         return "no provenance"
     seen = []
@@ -83,20 +86,17 @@ def _machine(folder: Path) -> str:
     return "; then ".join(dict.fromkeys(seen))
 
 
+@one_line_errors
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m sacr2.figures.agreement", description=__doc__.splitlines()[0])
     p.add_argument("record", type=Path, help="a result record (docs/results/runs/...) or a run folder")
     p.add_argument("run", type=Path, help="the run folder to check against it")
     args = p.parse_args(argv)
-    try:
-        print(f"record: {args.record}: {_machine(args.record)}")
-        print(f"run:    {args.run}: {_machine(args.run)}")
-        episodes = parting(_metrics(args.record), _metrics(args.run))
-        a, b = _scalars(args.record), _scalars(args.run)
-        scalars = None if a is None or b is None else parting(a, b)
-    except (FiguresError, ValueError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
+    print(f"record: {args.record}: {_machine(args.record)}")
+    print(f"run:    {args.run}: {_machine(args.run)}")
+    episodes = parting(_metrics(args.record), _metrics(args.run))
+    a, b = _scalars(args.record), _scalars(args.run)
+    scalars = None if a is None or b is None else parting(a, b)
     for what, part in (("episodes", episodes), ("scalar logs", scalars)):
         if part is None:
             print(f"{what}: not compared (one side has none)")

@@ -60,17 +60,7 @@ def cpu() -> dict[str, Any]:
     (``torch.backends.cpu.get_cpu_capability``) and which of :data:`VECTOR_FLAGS` it has."""
     import torch
 
-    model, flags = platform.processor() or platform.machine(), set()
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name") and model in ("", platform.processor(), platform.machine()):
-                    model = line.split(":", 1)[1].strip()
-                elif line.startswith("flags"):
-                    flags = set(line.split(":", 1)[1].split())
-                    break
-    except OSError:
-        pass
+    model, flags = numerics.cpuinfo()
     return {"model": model, "isa": torch.backends.cpu.get_cpu_capability(),
             "flags": [f for f in VECTOR_FLAGS if f in flags]}
 
