@@ -32,6 +32,7 @@ from sacr2.log.progress import progress_bar
 from sacr2.log.recording import Recording
 from sacr2.replay import DemoFeeder, RewardAssigner, build_replay, episode_transitions
 from sacr2.rollout import rollout
+from sacr2.schedule import updates_due
 from sacr2.seeding import derive_seed, seed_everything
 
 log = logging.getLogger("sacr2")
@@ -377,13 +378,6 @@ class Trainer:
         self.env.close()
         if self._eval_env is not None:
             self._eval_env.close()
-
-
-def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
-    """Updates owed after ``n`` more env steps, ``steps_before`` done: ``u`` for each multiple of ``k``
-    env steps crossed (paper sec. 5: k = 2, u = 1; RLPD: k = 1, u = 16, or k = 32, u = 16), the
-    same whatever the number of sub-envs n."""
-    return u * ((steps_before + n) // k - steps_before // k)
 
 
 def schedule_updates(checkpoint: dict) -> int:

@@ -63,6 +63,21 @@ def test_smoke_run_writes_metrics_checkpoint_and_config(smoke_run):
     assert (smoke_run / ".hydra" / "config.yaml").is_file()
 
 
+def test_schedule_read_backwards_gives_each_episodes_update_count(smoke_run):
+    """The figures' updates axis (sacr2.schedule.updates_at, from the config) against the run's own
+    count of updates at each episode's end."""
+    import yaml
+
+    from sacr2.config_upgrade import flatten
+    from sacr2.schedule import schedule_of, updates_at
+
+    rows = read_rows(smoke_run / "metrics.csv")
+    flat = flatten(yaml.safe_load((smoke_run / ".hydra" / "config.yaml").read_text()))
+    predicted = updates_at([int(r["env_step"]) for r in rows], **schedule_of(flat))
+    assert predicted.tolist() == [int(r["update"]) for r in rows]
+    assert predicted[-1] > 0
+
+
 def test_recording_has_curves_and_a_rollout(smoke_run):
     rrd = smoke_run / "run.rrd"
     verify = subprocess.run([RERUN, "rrd", "verify", rrd], capture_output=True, text=True)

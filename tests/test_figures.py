@@ -610,6 +610,8 @@ def test_notebook_runs_on_synthetic_runs(tmp_path, monkeypatch):
     text = lambda src: "".join(o.get("text", "") for o in outputs[src])  # noqa: E731
     assert "no runs for nodemo" in text('figure("nodemo")')
     assert "no runs for pick" in text('figure("pick")')              # reach runs never join it
+    rlpd = "".join(o.get("data", {}).get("text/markdown", "") for o in outputs['figure("rlpd")'])
+    assert "### Success, reach" in rlpd and "### Success, pick" not in rlpd  # a table per task that was run
     assert (tmp_path / "out" / "sota.png").read_bytes()[:8] == PNG_MAGIC
     assert (tmp_path / "out" / "ablation_star.png").exists()          # SAC+Demo* alone is its baseline
     assert not (tmp_path / "out" / "nodemo.png").exists()

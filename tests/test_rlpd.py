@@ -7,7 +7,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from sacr2.agent import SACAgent
-from sacr2.train import agent_config, updates_due
+from sacr2.schedule import updates_due
+from sacr2.train import agent_config
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -36,7 +36,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap.add_argument("--figure", action="append", default=None, metavar="NAME",
                     help="only this figure (repeatable; implies --paper): one of ablation, sota, nodemo, "
                          "ablation_star, or horizon and ablation_fast (the SACR2 horizon study, docs/horizon.md), "
-                         "pretrain_ceiling (docs/results.md, fig. 2), or pick (+experiment=pick, the pick task). "
+                         "pretrain_ceiling (docs/results.md, fig. 2), pick (+experiment=pick, the pick task), or rlpd "
+                         "(which learner to use with demos, on both tasks, with a learners table per task). "
                          "Each writes NAME.png and NAME_summary/_aggregate")
     ap.add_argument("--archive", default=None, metavar="DIR",
                     help="also write each run's result record (episode outcomes and config, a few tens of kB, "

@@ -1,13 +1,17 @@
 """Result records: the part of a run folder the figures read, small enough to commit.
 
 A paper-budget run folder holds checkpoints and a Rerun recording (hundreds of MB); its figures
-need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run,
-``DEST/<run folder name>/metrics.csv.xz`` (episode, env_step, success, length), ``.hydra/``
-(config and overrides), ``provenance.yaml`` (the commit that produced it) and, from the run's
-recording, ``scalars.csv.xz`` (the critics' values and the entropy, :mod:`.scalars`): itself a
-run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that seeds run on different
-machines or days can be drawn together (``python -m sacr2.figures docs/results/runs/sota
-multirun/sota``; a run present in both is counted once).
+need only the episode outcomes and the resolved config. ``archive_runs`` writes, per run, under
+``DEST/<run folder name>/``:
+
+- ``metrics.csv.xz`` (episode, env_step, success, length);
+- ``.hydra/`` (config and overrides) and ``provenance.yaml`` (the commit that produced it);
+- ``wall_time.yaml``, its training time, from its log (:mod:`.wall_time`);
+- ``scalars.csv.xz``, from the run's recording: the critics' values and the entropy (:mod:`.scalars`).
+
+A record is itself a run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that
+seeds run on different machines or days can be drawn together (``python -m sacr2.figures
+docs/results/runs/sota multirun/sota``; a run present in both is counted once).
 """
 from __future__ import annotations
 
@@ -19,6 +23,9 @@ from typing import Sequence
 from sacr2.log.provenance import PROVENANCE
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
+from .wall_time import LOG
+from .wall_time import RECORD as WALL_TIME
+from .wall_time import record_text as wall_time_text
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
 KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length")    # length: for the summary's final episode length
@@ -52,7 +59,7 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         folder = dest / run.path.name
         (folder / CONFIG.parent).mkdir(parents=True, exist_ok=True)
         # SCALARS: a record archived again has its scalars but no recording to draw them from
-        for part in (CONFIG, OVERRIDES, Path(PROVENANCE), Path(SCALARS)):
+        for part in (CONFIG, OVERRIDES, Path(PROVENANCE), Path(SCALARS), Path(WALL_TIME)):
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
         kept = [c for c in KEPT_COLUMNS if c in run.metrics]
@@ -60,6 +67,8 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         scalars = scalars_text(run.path)
         if scalars is not None:
             _write_xz(folder / SCALARS, scalars)
+        if (run.path / LOG).is_file() and run.wall_s is not None:  # a record's own was copied above
+            (folder / WALL_TIME).write_text(wall_time_text(run.wall_s))
         written.append(folder)
     return written
 

@@ -17,6 +17,8 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from sacr2.schedule import schedule_of, updates_at
+
 from .runs import Run, Variant
 
 
@@ -71,7 +73,7 @@ def mean_se(values: np.ndarray, axis: int = 0) -> tuple[np.ndarray, np.ndarray]:
 @dataclass
 class Curve:
     label: str
-    grid: np.ndarray     # env steps
+    grid: np.ndarray     # env steps (gradient updates for variant_updates_curve)
     mean: np.ndarray     # mean over seeds of the rolling success rate
     se: np.ndarray       # standard error over seeds (NaN with one seed)
     seeds: np.ndarray    # (n_seeds, len(grid))
@@ -89,14 +91,22 @@ def variant_curve(variant: Variant, window: int = 100, points: int = 200,
     return Curve(label or variant.label, grid, mean, se, m)
 
 
+def variant_updates_curve(variant: Variant, window: int = 100, points: int = 200, label: str | None = None) -> Curve:
+    """The success curve against gradient updates: the env-step grid read through the variant's
+    schedule (:func:`sacr2.schedule.updates_at`; its seeds share it, as they share the config)."""
+    c = variant_curve(variant, window, points, label=label)
+    return Curve(c.label, updates_at(c.grid, **schedule_of(variant.flat)).astype(float), c.mean, c.se, c.seeds)
+
+
 # --- plotting ------------------------------------------------------------------------------
 
 def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path, *, window: int = 100,
                 title: str | None = None, ncols: int | None = None, panel_size=(6.0, 4.0),
                 kinds: Sequence[str] | None = None) -> Path:
     """One axes per ``(title, curves)``: each curve's mean over seeds with a band of +- one s.e.
-    ``kinds[i]`` is ``"success"`` (the default: rolling success rate) or ``"length"`` (the median
-    length of the successful episodes, :mod:`.lengths`). Written as a PNG with matplotlib's Agg
+    ``kinds[i]`` is ``"success"`` (the default: rolling success rate), ``"length"`` (the median
+    length of the successful episodes, :mod:`.lengths`) or ``"updates"`` (the success rate against
+    gradient updates). Written as a PNG with matplotlib's Agg
     canvas (no display, no global backend change)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -114,7 +124,7 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
             if c.n > 1:
                 ax.fill_between(c.grid, c.mean - c.se, c.mean + c.se, color=color, alpha=0.2, lw=0)
         ax.set_title(panel_title, fontsize=10)
-        ax.set_xlabel("environment steps")
+        ax.set_xlabel("gradient updates" if kind == "updates" else "environment steps")
         if kind == "length":
             ax.set_ylabel("length of successful episodes (median, env steps)")
             ax.set_ylim(bottom=0)

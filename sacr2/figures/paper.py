@@ -19,7 +19,8 @@ from typing import Sequence
 
 import pandas as pd
 
-from .curves import plot_panels, variant_curve
+from .curves import plot_panels, variant_curve, variant_updates_curve
+from .learners import learners_markdown, learners_table
 from .lengths import variant_length_curve
 from .runs import FiguresError, Run, Variant, group_runs, label_variants, load_runs, matches
 from .summary import aggregate_table, summary_markdown, summary_table
@@ -81,7 +82,11 @@ class Member:
 class Panel:
     title: str
     members: tuple[Member, ...]
-    kind: str = "success"   # or "length": the median length of the successes (.lengths)
+    # "success" against env steps; "length": the median length of the successes (.lengths);
+    # "updates": success against gradient updates (sacr2.schedule)
+    kind: str = "success"
+    # a member's name: the panel then gets a learners table (.learners), each member against this one
+    reference: str | None = None
 
 
 @dataclass(frozen=True)
@@ -89,6 +94,7 @@ class PaperFigure:
     name: str
     title: str
     panels: tuple[Panel, ...]
+    ncols: int | None = None   # panels per row (default: 2)
 
 
 def _ablations(base: dict, star: str, pretrain: tuple[int, int]) -> list[Panel]:
@@ -148,19 +154,28 @@ def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
     return Member(name, {**SACR2_STAR, **PAPER_DEMOS, "algo.rewards.bonus": bonus, "algo.rewards.relabel": relabel})
 
 
-def _rlpd_members(task: dict) -> tuple[Member, ...]:
-    """RLPD's wall-time config without and with the value floor (+experiment=rlpd, pick_rlpd)."""
-    return (Member("RLPD (wall-time)", {**RLPD_WALLTIME, **task, "algo.value_floor": False}),
-            Member("RLPD (wall-time), value floor", {**RLPD_WALLTIME, **task, "algo.value_floor": True}))
+def _learner_panels(task: dict, where: str) -> list[Panel]:
+    """Which learner to use with demos, on one task: SAC+Demo* (the reference), its value floor, and
+    RLPD's wall-time config without and with the floor (+experiment=rlpd, pick_rlpd). Success against
+    env steps, the length of the successes, and success against gradient updates."""
+    star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **task}
+    rlpd = {**RLPD_WALLTIME, **task}
+    members = (Member(f"SAC+Demo*, {where}", {**star, "algo.value_floor": False}),
+               Member(f"SAC+Demo*, value floor, {where}", {**star, "algo.value_floor": True}),
+               Member(f"RLPD (wall-time), {where}", {**rlpd, "algo.value_floor": False}),
+               Member(f"RLPD (wall-time), value floor, {where}", {**rlpd, "algo.value_floor": True}))
+    return [Panel(f"Success, {where}", members, reference=members[0].name),
+            Panel(f"Success length, {where}", members, "length"),
+            Panel(f"Success against updates, {where}", members, "updates")]
 
 
 def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
-    SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace; and
+    SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace;
     SAC+Demo and SACR2* (b = 1) with their critic targets capped at the pick's success reward: the
     tests of whether a runaway critic is why they do not learn the grasp, or learn it late (docs/pick.md);
-    SAC+Demo* with the value floor (+experiment=pick_floor), whether the extension transfers; and RLPD
-    (+experiment=pick_rlpd), the learner ManiSkill ships."""
+    and SAC+Demo* with the value floor (+experiment=pick_floor), whether the extension transfers.
+    RLPD is drawn beside these in the figure ``rlpd``."""
     sacr2 = {**PAPER_DEMOS, **PICK, "algo.rewards.relabel": True}
     return (Member("SAC", {**NO_DEMO, **PICK, "algo.rewards.scheme": "env"}),
             Member("SAC+Demo", {**SAC_DEMO, **PAPER_DEMOS, **PICK}),
@@ -168,7 +183,6 @@ def _pick_members() -> tuple[Member, ...]:
             Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}),
             Member("SAC+Demo*, value floor (extension)",
                    {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK, "algo.value_floor": True}),
-            *_rlpd_members(PICK),
             Member("SACR2, b = 1", {**SACR2, **sacr2, "algo.rewards.bonus": 1.0}),
             *(Member(f"SACR2*, b = {b:g}", {**SACR2_STAR, **sacr2, "algo.rewards.bonus": b}) for b in (1.0, 0.5)),
             Member("SACR2*, b = 1, Q targets <= 100",
@@ -210,12 +224,10 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
                     Member("SAC+Demo, Q targets <= 100",
                            {**SAC_DEMO, **PAPER_DEMOS, **CAPPED})))], "default demos"))),
     # Not a paper figure: the paper's question on a second task (+experiment=pick, README).
-    # Not a paper figure: which learner to use with demos on the reach (+experiment=rlpd, README).
-    PaperFigure("rlpd", "RLPD beside SAC+Demo* and the value floor on the reach (README, which learner)",
-                tuple(_with_lengths([Panel("Learners with demos", (
-                    Member("SAC+Demo*", {**SAC_DEMO_STAR, **PAPER_DEMOS}),
-                    Member("SAC+Demo*, value floor (extension)", {**SAC_DEMO_STAR, **PAPER_DEMOS, "algo.value_floor": True}),
-                    *_rlpd_members(REACH)))], "default demos"))),
+    # Not a paper figure: which learner to use with demos, on both tasks (+experiment=rlpd, pick_rlpd;
+    # README, which learner). A row per task.
+    PaperFigure("rlpd", "Which learner with demos: SAC+Demo*, the value floor and RLPD (README, which learner)",
+                tuple(_learner_panels(REACH, "reach") + _learner_panels(PICK, "pick")), ncols=3),
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}
@@ -303,16 +315,29 @@ def make_figure(variants: Sequence[Variant] | Sequence[Run], figure: str | Paper
         for name, v in members:
             drawn.setdefault(id(v), Variant(v.key, v.runs, name))
     out = Path(out)
-    curves = [(p.title, [variant_length_curve(v, label=name) if p.kind == "length"
-                         else variant_curve(v, window, points, label=name) for name, v in members])
-              for p, (_, members) in zip(fig.panels, panels)]
+
+    def curve(kind: str, name: str, v: Variant):
+        if kind == "length":
+            return variant_length_curve(v, label=name)
+        if kind == "updates":
+            return variant_updates_curve(v, window, points, label=name)
+        return variant_curve(v, window, points, label=name)
+
+    curves = [(p.title, [curve(p.kind, name, v) for name, v in members]) for p, (_, members) in zip(fig.panels, panels)]
     png = plot_panels(curves, out / f"{fig.name}.png", window=window, title=fig.title,
-                      kinds=[p.kind for p in fig.panels])
+                      kinds=[p.kind for p in fig.panels], ncols=fig.ncols)
     shown = list(drawn.values())
     table = summary_table(shown, window, threshold)
     md = summary_markdown(table, window, threshold, fig.title)
     agg = aggregate_table(shown, window, reps=reps)
+    # a learners table for each panel that names a reference, when the reference was run
+    learners = [learners_markdown(learners_table(members, p.reference, window, threshold, reps), p.title, window,
+                                  threshold)
+                for p, (_, members) in zip(fig.panels, panels)
+                if p.reference is not None and p.reference in [n for n, _ in members]]
     files = {"png": png}
+    if learners:
+        md = md + "\n" + "\n".join(learners)
     if write:
         files["summary_md"] = out / f"{fig.name}_summary.md"
         files["summary_md"].write_text(md)

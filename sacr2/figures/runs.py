@@ -80,6 +80,13 @@ class Run:
     def last_step(self) -> float:
         return float(self.env_step[-1]) if len(self.metrics) else 0.0
 
+    @functools.cached_property
+    def wall_s(self) -> float | None:
+        """Training time in seconds, from the run's log or its record (:mod:`.wall_time`); None if neither."""
+        from .wall_time import run_seconds
+
+        return run_seconds(self.path, float(self.flat.get("logger.progress_every_s") or 60.0))
+
     def __repr__(self) -> str:
         return f"Run({self.path}, algo={self.algo}, seed={self.seed}, episodes={len(self.metrics)})"
 

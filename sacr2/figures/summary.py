@@ -191,26 +191,43 @@ def iqm(values: Sequence[float]) -> float:
     return float(metrics.aggregate_iqm(np.asarray(values, dtype=float).reshape(-1, 1)))
 
 
-def iqm_ci(values: Sequence[float], reps: int = 5000, ci: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
-    """IQM and its stratified-bootstrap percentile CI over runs, by rliable's
-    ``get_interval_estimates`` (one task, so the strata are trivial: a bootstrap over seeds)."""
+def bootstrap_ci(scores: dict[str, np.ndarray | tuple[np.ndarray, np.ndarray]], func, reps: int = 5000,
+                 ci: float = 0.95, seed: int = 0) -> tuple[dict, dict]:
+    """rliable's ``get_interval_estimates`` (stratified bootstrap, percentile CIs), made a function of
+    its inputs and ``seed``: rliable 1.2's StratifiedBootstrap draws its resamples from numpy's global
+    generator and ignores ``random_state``, so that generator is seeded for the call and put back."""
     from rliable import library as rly
 
-    scores = {"x": np.asarray(values, dtype=float).reshape(-1, 1)}
-    # rliable 1.2's StratifiedBootstrap draws its resamples from numpy's global generator and
-    # ignores random_state; seed that one for the call (then put it back) so the CI is a
-    # function of the values and the seed, as its signature promises.
     outer = np.random.get_state()
     np.random.seed(seed)
     try:
         with warnings.catch_warnings():  # arch's notice that rliable still passes a RandomState
             warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)
-            point, interval = rly.get_interval_estimates(
-                scores, lambda s: np.array([trimmed_iqm(s)]), reps=reps,
-                confidence_interval_size=ci, random_state=np.random.RandomState(seed))
+            return rly.get_interval_estimates(scores, func, reps=reps, confidence_interval_size=ci,
+                                              random_state=np.random.RandomState(seed))
     finally:
         np.random.set_state(outer)
+
+
+def iqm_ci(values: Sequence[float], reps: int = 5000, ci: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
+    """IQM and its stratified-bootstrap percentile CI over runs (one task, so the strata are
+    trivial: a bootstrap over seeds)."""
+    scores = {"x": np.asarray(values, dtype=float).reshape(-1, 1)}
+    point, interval = bootstrap_ci(scores, lambda s: np.array([trimmed_iqm(s)]), reps, ci, seed)
     return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
+
+
+def probability_of_improvement(x: Sequence[float], y: Sequence[float], reps: int = 5000, ci: float = 0.95,
+                               seed: int = 0) -> tuple[float, float, float]:
+    """P(X > Y) (Agarwal et al. 2021, rliable's ``probability_of_improvement``: the Mann-Whitney U
+    statistic over all pairs of runs, ties counting a half) and its bootstrap CI, each set of runs
+    resampled on its own."""
+    from rliable import metrics
+
+    pair = (np.asarray(x, dtype=float).reshape(-1, 1), np.asarray(y, dtype=float).reshape(-1, 1))
+    point, interval = bootstrap_ci({"x,y": pair}, lambda a, b: np.array([metrics.probability_of_improvement(a, b)]),
+                                   reps, ci, seed)
+    return float(point["x,y"][0]), float(interval["x,y"][0, 0]), float(interval["x,y"][1, 0])
 
 
 def aggregate_table(variants: Sequence[Variant], window: int = 100, horizon: float | None = None,

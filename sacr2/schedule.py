@@ -1,0 +1,51 @@
+"""The training schedule: how many updates a run has made by a given env step.
+
+    warm-up   ``random_steps`` random env steps, then ``pretrain_updates`` updates on the demos
+    online    rounds of ``k`` env steps and ``u`` updates (paper sec. 5: k = 2, u = 1; RLPD's
+              sample-efficient config k = 1, u = 16; its wall-time config k = 32, u = 16)
+
+``updates_due`` is what the training loop pays after each collector step; ``updates_at`` is the same
+schedule read backwards by the figures, which draw success against updates (on a CPU the updates
+are the cost). Neither imports torch, so the figures can use them without it.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+
+def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
+    """Updates owed after ``n`` more env steps, ``steps_before`` done: ``u`` for each multiple of ``k``
+    env steps crossed, the same whatever the number of sub-envs n."""
+    return u * ((steps_before + n) // k - steps_before // k)
+
+
+def updates_at(env_steps: np.ndarray | float, *, random_steps: int, pretrain_updates: int, k: int, u: int,
+               num_envs: int = 1, budget: int | None = None) -> np.ndarray:
+    """Updates made before the collector step whose episodes end at ``env_steps``.
+
+    The random phase runs whole collector steps of ``num_envs`` env steps, so it ends at
+    ``random_steps`` rounded up to a multiple of ``num_envs``; the pre-training updates follow it at
+    once. An episode's ``env_step`` is counted after its own step, hence the ``- num_envs``. Exact for
+    one env. With several, the figures' ``env_step`` is a count of finished episodes' steps, not of
+    the clock, so the value is off by at most the steps of the episodes still in flight.
+    ``budget``: the online updates (``budget.updates``), where the run stops updating."""
+    t = np.asarray(env_steps, dtype=np.int64)
+    random_done = -(-int(random_steps) // int(num_envs)) * int(num_envs)
+    online = np.maximum(t - num_envs - random_done, 0)   # online env steps before that collector step
+    paid = u * (online // k)
+    if budget is not None:
+        paid = np.minimum(paid, int(budget))
+    return np.where(t > random_done, pretrain_updates + paid, 0)
+
+
+def schedule_of(flat: Mapping[str, Any]) -> dict[str, int]:
+    """``updates_at``'s keyword arguments from a run's flattened config, with the warm-up scaled by
+    ``budget.warmup_scale`` as the training loop scales it."""
+    scale = float(flat.get("budget.warmup_scale", 1.0))
+    return {"random_steps": int(round(int(flat["algo.random_steps"]) * scale)),
+            "pretrain_updates": int(round(int(flat["algo.pretrain_updates"]) * scale)),
+            "k": int(flat["algo.env_steps_per_update"]), "u": int(flat["algo.updates_per_round"]),
+            "num_envs": int(flat.get("task.num_envs", 1)), "budget": int(flat["budget.updates"])}
