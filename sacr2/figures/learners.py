@@ -26,7 +26,7 @@ from sacr2.schedule import schedule_of, updates_at
 
 from .curves import mean_se, run_curve
 from .runs import Variant
-from .summary import _pct, _pm, auc, iqm_ci, probability_of_improvement, steps_to_threshold
+from .summary import auc, iqm_ci, percent_label, plus_minus, probability_of_improvement, steps_to_threshold
 
 
 def success_at(run, step: float, window: int = 100) -> float:
@@ -43,7 +43,7 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
         raise ValueError(f"reference {reference!r} is not one of the members ({', '.join(names)})")
     horizon = min(r.last_step for _, v in members for r in v.runs)
     aucs = {n: [auc(r, horizon, window) for r in v.runs] for n, v in members}
-    pct = _pct(threshold)
+    pct = percent_label(threshold)
     rows = []
     for name, v in members:
         steps = [s for s in (steps_to_threshold(r, window, threshold) for r in v.runs) if s is not None]
@@ -80,7 +80,7 @@ def _cpus(run) -> list[str]:
 
 
 def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, threshold: float = 0.9) -> str:
-    pct = _pct(threshold)
+    pct = percent_label(threshold)
     h = table["horizon"].iloc[0]
     ref = table["reference"].iloc[0]
     lines = [f"### {title}", "",
@@ -89,11 +89,11 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
              "| wall time per run (h) |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for _, r in table.iterrows():
-        steps = _pm(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
-        at = _pm(r["success_at_h_mean"], r["success_at_h_se"], ".2f")
+        steps = plus_minus(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
+        at = plus_minus(r["success_at_h_mean"], r["success_at_h_se"], ".2f")
         a = f"{r['auc_iqm']:.2f} [{r['auc_ci_low']:.2f}, {r['auc_ci_high']:.2f}]"
         p = "—" if math.isnan(r["p_better"]) else f"{r['p_better']:.2f} [{r['p_better_ci_low']:.2f}, {r['p_better_ci_high']:.2f}]"
-        wall = _pm(r["wall_h_mean"], r["wall_h_se"], ".2f")
+        wall = plus_minus(r["wall_h_mean"], r["wall_h_se"], ".2f")
         if 0 < r["wall_n"] < r["n_seeds"]:
             wall += f" ({r['wall_n']}/{r['n_seeds']})"
         lines.append(f"| {r['learner']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {at} | {a} "

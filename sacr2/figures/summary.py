@@ -82,14 +82,15 @@ def auc(run: Run, horizon: float, window: int = 100) -> float:
     return float(np.trapezoid(ys, xs) / horizon)
 
 
-def _pct(threshold: float) -> str:
+def percent_label(threshold: float) -> str:
+    """0.9 -> "90": the threshold as the tables' column names and headers write it."""
     p = threshold * 100
     return f"{p:g}"
 
 
 def summary_table(variants: Sequence[Variant], window: int = 100, threshold: float = 0.9) -> pd.DataFrame:
     """One row per variant. Steps-to-threshold statistics are over the seeds that reached it."""
-    pct = _pct(threshold)
+    pct = percent_label(threshold)
     rows = []
     for v in variants:
         steps = [steps_to_threshold(r, window, threshold) for r in v.runs]
@@ -130,7 +131,8 @@ def summary_table(variants: Sequence[Variant], window: int = 100, threshold: flo
     return pd.DataFrame(rows)
 
 
-def _pm(mean: float, se: float, fmt: str) -> str:
+def plus_minus(mean: float, se: float, fmt: str) -> str:
+    """"mean ± se" in ``fmt``; the mean alone where the s.e. is NaN (one seed), "—" where the mean is."""
     if mean is None or (isinstance(mean, float) and math.isnan(mean)):
         return "—"
     text = format(mean, fmt)
@@ -141,7 +143,7 @@ def _pm(mean: float, se: float, fmt: str) -> str:
 
 def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 0.9,
                      title: str | None = None) -> str:
-    pct = _pct(threshold)
+    pct = percent_label(threshold)
     lines = [f"## {title}", ""] if title else []
     lines += [
         f"| variant | seeds | solved | env steps to {pct}% | final success | final episode length "
@@ -149,15 +151,15 @@ def summary_markdown(table: pd.DataFrame, window: int = 100, threshold: float = 
         "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for _, r in table.iterrows():
-        steps = _pm(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
+        steps = plus_minus(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
         steps += f" ({r['n_solved']}/{r['n_seeds']})"
-        final = _pm(r["final_success_mean"], r["final_success_se"], ".3f")
-        length = _pm(r["final_length_mean"], r["final_length_se"], ".1f")
-        slength = _pm(r["final_success_length_mean"], r["final_success_length_se"], ".1f")
+        final = plus_minus(r["final_success_mean"], r["final_success_se"], ".3f")
+        length = plus_minus(r["final_length_mean"], r["final_length_se"], ".1f")
+        slength = plus_minus(r["final_success_length_mean"], r["final_success_length_se"], ".1f")
         if 0 < r["final_success_length_n"] < r["n_seeds"]:
             slength += f" ({r['final_success_length_n']}/{r['n_seeds']})"
-        low = _pm(r[f"low_after_{pct}_mean"], r[f"low_after_{pct}_se"], ".2f")
-        below = _pm(r[f"below_after_{pct}_mean"], r[f"below_after_{pct}_se"], ".2f")
+        low = plus_minus(r[f"low_after_{pct}_mean"], r[f"low_after_{pct}_se"], ".2f")
+        below = plus_minus(r[f"below_after_{pct}_mean"], r[f"below_after_{pct}_se"], ".2f")
         lines.append(f"| {r['variant']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {final} "
                      f"| {length} | {slength} | {low} | {below} |")
     lines += [
