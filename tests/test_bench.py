@@ -146,3 +146,19 @@ def test_paired_costs_are_medians_of_round_ratios():
     assert costs["per"] == pytest.approx(0.25)  # ratios 1.25, 1.25, 2.0: the median drops the outlier
     assert costs["same"] == pytest.approx(0.0)
     assert "replay" not in costs
+
+
+@pytest.mark.parametrize("target, flops", [(None, 12200), (2, 10280)])
+def test_floor_does_the_updates_matrix_products_and_no_more(target, flops):
+    """The floor's arithmetic, counted by torch's FlopCounterMode, against a count by hand for a tiny
+    shape (obs 3, act 2, one hidden layer of 4, batch 5, 10 critics): actor at 2B rows 560; target
+    critics 240 per member; critics forward 2400 (twice); critic backward to the weights 2800; to the
+    action 1200; actor backward 440."""
+    from torch.utils.flop_counter import FlopCounterMode
+
+    from sacr2.bench.updates import Shape, floor_runner
+
+    run = floor_runner(Shape(3, 2, (4,), 5, 10, target))
+    with FlopCounterMode(display=False) as counter:
+        run(1)
+    assert counter.get_total_flops() == flops

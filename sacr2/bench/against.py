@@ -4,7 +4,8 @@ updates beside them, interleaved in one run.
 Each row is a worker process (``sacr2.bench.worker``) started in a checkout, REF's in a temporary
 git worktree, this one's in place; the rows take their rounds in turn (A B C A B C ...), one thread
 each, so that other load on the machine hits them alike. Prints updates/s per row, new over old
-per setup, and the time one run of each RLPD config would take here.
+per setup, each RLPD update against its floor (its matrix products alone, ``updates.floor_runner``,
+in this process), and the time one run of each RLPD config would take here.
 """
 from __future__ import annotations
 
@@ -16,7 +17,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+import torch
+
 from sacr2.bench.timing import interleaved, load_average, machine
+from sacr2.bench.updates import Shape, floor_runner
+from sacr2.bench.worker import SETUPS
 
 ROOT = Path(__file__).resolve().parents[2]
 WORKER = Path(__file__).with_name("worker.py")
@@ -72,10 +77,15 @@ def main(argv: list[str] | None = None) -> None:
                     tag = "compiled" if compile_ else "eager"
                     workers[f"{setup} {tag} @{args.ref}"] = Worker(old, setup, compile_)
                     workers[f"{setup} {tag} (this)"] = Worker(ROOT, setup, compile_)
+            floors = {}
             if args.rlpd:
+                torch.set_num_threads(1)  # the floors run here, one thread as each worker
                 for setup in RLPD_RUN_UPDATES:
                     workers[f"{setup} compiled (this)"] = Worker(ROOT, setup, True)
-            res = interleaved(workers, args.updates, args.rounds, warmup=max(2, args.updates // 10))
+                    obs, act, batch, hidden, extra = SETUPS[setup]
+                    floors[f"{setup} floor"] = floor_runner(Shape(obs, act, tuple(hidden), batch, extra["critics"],
+                                                                  extra.get("target_subset")))
+            res = interleaved({**workers, **floors}, args.updates, args.rounds, warmup=max(2, args.updates // 10))
         finally:
             for w in workers.values():
                 w.close()
@@ -86,12 +96,18 @@ def main(argv: list[str] | None = None) -> None:
     print(f"{'row':44s} {'updates/s':>10s} {'first update s':>15s}")
     for name, w in workers.items():
         print(f"{name:44s} {res[name]['rate']:10.1f} {w.first_update_s:15.1f}")
+    for name in floors:
+        print(f"{name:44s} {res[name]['rate']:10.1f}")
     print("\nthis checkout over REF, per setup (median over rounds of the in-round ratio):")
     for setup in ("sac", "sacr2_star"):
         for tag in ("eager", "compiled"):
             new, ref = res[f"{setup} {tag} (this)"]["rounds"], res[f"{setup} {tag} @{args.ref}"]["rounds"]
             print(f"  {setup} {tag}: {statistics.median(a / b for a, b in zip(new, ref)):.3f}")
     if args.rlpd:
+        print("\nRLPD's updates over their floors (median over rounds of the in-round ratio):")
+        for setup in RLPD_RUN_UPDATES:
+            new, floor = res[f"{setup} compiled (this)"]["rounds"], res[f"{setup} floor"]["rounds"]
+            print(f"  {setup}: {statistics.median(a / b for a, b in zip(new, floor)):.2f}")
         print("\none RLPD run here (261k env steps, updates only, at the measured rate):")
         for setup, updates in RLPD_RUN_UPDATES.items():
             rate = res[f"{setup} compiled (this)"]["rate"]

@@ -26,6 +26,7 @@ class Shape:
     hidden: tuple[int, ...] = (256, 256)
     batch_size: int = 64
     ensemble: int = 2
+    target_ensemble: int | None = None   # the critics in the target (RLPD: a subset of M); None: all
 
 
 def random_transitions(n: int, shape: Shape, generator: torch.Generator, demo_fraction: float = 0.1) -> dict[str, Tensor]:
@@ -191,7 +192,7 @@ def floor_runner(shape: Shape, seed: int = 0) -> Runner:
     the time the hardware needs for the update's arithmetic, a ceiling on updates/s.
 
         actor forward at s' and s (one pass, 2B rows)       a', a~
-        target critics forward at (s', a')                  y
+        target critics forward at (s', a')                  y (``target_ensemble`` of them)
         critics forward at (s, a), backward to the weights   critic step
         critics forward at (s, a~), backward to a~           actor step, through the critics
         actor backward at s                                  actor step
@@ -210,12 +211,14 @@ def floor_runner(shape: Shape, seed: int = 0) -> Runner:
     a_g = [r(b, o) for o in a_sizes[1:]]
     cw = [r(e, i, o) for i, o in zip(c_sizes[:-1], c_sizes[1:])]
     c_x = [r(e, b, i) for i in c_sizes[:-1]]
+    m = shape.target_ensemble or e
+    tw, t_x = [w[:m] for w in cw], [x[:m] for x in c_x]
     c_g = [r(e, b, o) for o in c_sizes[1:]]
     w_action = cw[0][:, shape.obs_dim:].contiguous()
     layers = len(cw)
 
-    def critic_forward() -> None:
-        for x, w in zip(c_x, cw):
+    def critic_forward(xs=c_x, ws=cw) -> None:
+        for x, w in zip(xs, ws):
             torch.bmm(x, w)
 
     def critic_backward(weights: bool, to_action: bool) -> None:
@@ -230,7 +233,7 @@ def floor_runner(shape: Shape, seed: int = 0) -> Runner:
     def update() -> None:
         for x, w in zip(a_x2, aw):
             torch.mm(x, w.t())
-        critic_forward()
+        critic_forward(t_x, tw)
         critic_forward()
         critic_backward(weights=True, to_action=False)
         critic_forward()
