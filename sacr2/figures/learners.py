@@ -22,6 +22,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from sacr2.log.provenance import read_provenance
 from sacr2.schedule import schedule_of, updates_at
 
 from .curves import mean_se, run_curve
@@ -70,13 +71,7 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
 
 def _cpus(run) -> list[str]:
     """The CPU models a run's provenance names (records made before it recorded one name none)."""
-    import yaml
-
-    p = run.path / "provenance.yaml"
-    if not p.is_file():
-        return []
-    entries = yaml.safe_load(p.read_text()) or []
-    return [e["cpu"]["model"] for e in entries if isinstance(e, dict) and isinstance(e.get("cpu"), dict)]
+    return [e["cpu"]["model"] for e in read_provenance(run.path) if isinstance(e, dict) and isinstance(e.get("cpu"), dict)]
 
 
 def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, threshold: float = 0.9) -> str:
