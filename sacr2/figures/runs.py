@@ -22,6 +22,8 @@ import yaml
 from sacr2.config_upgrade import flatten, upgrade_flat
 from sacr2.log.run_folder import VARIANT_IGNORED_KEYS, is_ignored
 
+from .wall_time import run_seconds
+
 METRICS = "metrics.csv"
 METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result record's
 CONFIG = Path(".hydra") / "config.yaml"
@@ -83,8 +85,6 @@ class Run:
     @functools.cached_property
     def wall_s(self) -> float | None:
         """Training time in seconds, from the run's log or its record (:mod:`.wall_time`); None if neither."""
-        from .wall_time import run_seconds
-
         return run_seconds(self.path, float(self.flat.get("logger.progress_every_s") or 60.0))
 
     def __repr__(self) -> str:
