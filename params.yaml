@@ -9,13 +9,17 @@ tasks:
   reach: &reach ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100
   pick: &pick PickCube-v1_panda_T50
 # experiment (any of conf/experiment/) -> its task's demo set (a dep of its train stage); the paper's
-# four and pick by default
+# four, pick, and the which-learner study (README: value floor, RLPD) by default
 experiments:
   no_demos: *reach
   sota: *reach
   ablation: *reach
   ablation_star: *reach
   pick: *pick
+  value_floor: *reach
+  pick_floor: *pick
+  pick_rlpd: *pick
+  rlpd: *reach
 # figure -> what python -m sacr2.figures draws it from, as docs/results' committed figures are drawn
 # from the records in docs/results/runs (README, docs/results.md): the paper figures by name (--figure,
 # selected by config from every run, so fig. 2 takes its SAC+Demo* from sota's runs), no_demos as one
@@ -26,3 +30,4 @@ figures:
   ablation: multirun --figure ablation
   ablation_star: multirun --figure ablation_star
   pick: multirun --figure pick
+  rlpd: multirun --figure rlpd
