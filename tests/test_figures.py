@@ -329,6 +329,33 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
     assert "pick" not in paper.PAPER_FIGURES  # --paper draws the paper's own figures, on the reach
 
 
+def test_rlpd_figure_draws_each_tasks_four_learners_only(tmp_path):
+    runs = {
+        "star": ["variant=sac_demo_star"], "star_floor": ["variant=sac_demo_star_floor"],
+        "rlpd": ["variant=rlpd_walltime"], "rlpd_floor": ["variant=rlpd_walltime_floor"],
+        "star_pick": ["variant=sac_demo_star", "task=pick"],
+        "star_floor_pick": ["variant=sac_demo_star_floor", "task=pick"],
+        "rlpd_pick": ["variant=rlpd_walltime", "task=pick"],
+        "rlpd_floor_pick": ["variant=rlpd_walltime_floor", "task=pick"],
+        # not the study's: the floor without the entropy term in the target (docs/learners.md's
+        # test), RLPD with ManiSkill's 10 critics, and the sample-efficient preset
+        "floor_no_backup_pick": ["variant=sac_demo_star_floor", "algo.entropy_backup=false", "task=pick"],
+        "rlpd_10": ["variant=rlpd_walltime", "algo.critics=10", "task=pick"],
+        "rlpd_se": ["algo=rlpd", "task=pick"],
+    }
+    for name, ov in runs.items():
+        write_run(tmp_path / name, ov + ["seed=0"], A, length=50)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["rlpd"]
+    for panel in fig.panels:
+        where = "pick" if panel.title.endswith("pick") else "reach"
+        suffix = "_pick" if where == "pick" else ""
+        assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
+            f"SAC+Demo*, {where}": f"star{suffix}", f"SAC+Demo*, value floor, {where}": f"star_floor{suffix}",
+            f"RLPD (wall-time), {where}": f"rlpd{suffix}",
+            f"RLPD (wall-time), value floor, {where}": f"rlpd_floor{suffix}"}
+
+
 def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert figures_main([str(abc), "--name", "sota", "--window", "4", "--reps", "50"]) == 0

@@ -45,9 +45,10 @@ PICK = {"task.id": "PickCube-v1"}
 SAC_DEMO = {**REACH, "demo.source": _demos, "algo.rewards.scheme": "env", "buffer.kind": "one", "buffer.per.enabled": True,
             "buffer.per.sacfd": False, "algo.pretrain_updates": 3000, "algo.reset_to_demo": 0.0,
             "algo.nstep.enabled": False, "algo.bc.enabled": False,
-            # Without the extension's value floor and the fig. 2 intervention's ceiling (docs/results.md):
-            # a record made before those keys reads as these values (sacr2.keys, ``older``).
-            "algo.value_floor": False, "algo.value_ceiling": None}
+            # Without the extension's value floor and the fig. 2 intervention's ceiling (docs/results.md),
+            # with the entropy term in the target (eq. 3; docs/learners.md's test turns it off): a
+            # record made before those keys reads as these values (sacr2.keys, ``older``).
+            "algo.value_floor": False, "algo.value_ceiling": None, "algo.entropy_backup": True}
 SAC_DEMO_STAR = {**SAC_DEMO, "algo.nstep.enabled": True, "algo.bc.enabled": True}
 SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
