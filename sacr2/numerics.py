@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import os
 import platform
-from typing import Any
+from typing import Any, NamedTuple
 
 from sacr2.config import ConfigError
 
@@ -34,21 +34,38 @@ PORTABLE_SIMDLEN = 256
 ATEN_ISA = "AVX2"  # torch.backends.cpu.get_cpu_capability() once capped
 
 
-def cpuinfo() -> tuple[str, set[str]]:
-    """(model name, flags) of the first CPU in /proc/cpuinfo; where it cannot be read, the
-    platform's processor or machine name and no flags."""
-    model, flags = "", set()
+class CPUInfo(NamedTuple):
+    """The first CPU of /proc/cpuinfo: its model name, its flags, and its vendor's family and model
+    numbers, which tell generations apart that share a name ("AMD EPYC" is Zen 1 at family 23 and
+    Zen 3 at family 25); the numbers are None where the file has none."""
+
+    model: str
+    flags: set[str]
+    family: int | None = None
+    model_number: int | None = None
+
+
+def cpuinfo() -> CPUInfo:
+    """This machine's :class:`CPUInfo`; where /proc/cpuinfo cannot be read, the platform's processor
+    or machine name and no flags."""
+    fields: dict[str, str] = {}
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("model name") and not model:
-                    model = line.split(":", 1)[1].strip()
-                elif line.startswith("flags"):
-                    flags = set(line.split(":", 1)[1].split())
-                    break
+                key, _, value = line.partition(":")
+                key = key.strip()
+                if key == "flags":
+                    fields[key] = value
+                    break  # the first CPU's block ends with its flags
+                fields.setdefault(key, value.strip())
     except OSError:
         pass
-    return model or platform.processor() or platform.machine(), flags
+
+    def number(key: str) -> int | None:
+        return int(fields[key]) if fields.get(key, "").isdigit() else None
+
+    return CPUInfo(fields.get("model name") or platform.processor() or platform.machine(),
+                   set(fields.get("flags", "").split()), number("cpu family"), number("model"))
 
 
 def apply(mode: str) -> None:
@@ -61,7 +78,7 @@ def apply(mode: str) -> None:
         raise ConfigError(f"numerics={mode!r} is invalid: expected one of {', '.join(MODES)}")
     if mode == "native":
         return
-    missing = {"avx2", "fma"} - cpuinfo()[1]
+    missing = {"avx2", "fma"} - cpuinfo().flags
     if missing:
         raise ConfigError(f"numerics=portable pins x86-64 AVX2 kernels, and this CPU lacks {', '.join(sorted(missing))}; "
                           "use numerics=native")

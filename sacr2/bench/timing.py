@@ -105,7 +105,9 @@ def paired_costs(rounds: Mapping[str, list[float]], base: str) -> dict[str, floa
 
 
 def cpu_model() -> str:
-    return cpuinfo()[0]
+    """The model name, with the family and model numbers that tell its generations apart."""
+    info = cpuinfo()
+    return info.model if info.family is None else f"{info.model} (family {info.family} model {info.model_number})"
 
 
 def load_average() -> list[float] | None:

@@ -70,6 +70,11 @@ def _scalars(folder: Path) -> pd.DataFrame | None:
     return None if text is None else pd.read_csv(io.StringIO(text))
 
 
+def _generation(cpu: dict) -> str:
+    """"family 23 model 1, " where the entry records them (entries before that have only the name)."""
+    return f"family {cpu['family']} model {cpu['model_number']}, " if cpu.get("family") is not None else ""
+
+
 def _machine(folder: Path) -> str:
     try:
         entries = read_provenance(folder)
@@ -81,7 +86,7 @@ def _machine(folder: Path) -> str:
     for e in entries:
         cpu = e.get("cpu")  # entries older than the CPU's record have none
         mode = e.get("numerics", {}).get("mode", "native")
-        seen.append(f"{cpu['model']} ({cpu['isa']})" if cpu else "CPU not recorded")
+        seen.append(f"{cpu['model']} ({_generation(cpu)}{cpu['isa']})" if cpu else "CPU not recorded")
         seen[-1] += f", numerics={mode}"
     return "; then ".join(dict.fromkeys(seen))
 

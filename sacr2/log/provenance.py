@@ -56,13 +56,14 @@ VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "f16c", "avx512f", "avx512bw", "
 
 
 def cpu() -> dict[str, Any]:
-    """``{model, isa, flags}``: the CPU's model name, the ISA level ATen dispatches to
+    """``{model, family, model_number, isa, flags}``: the CPU's model name, its vendor's family and
+    model numbers (its generation), the ISA level ATen dispatches to
     (``torch.backends.cpu.get_cpu_capability``) and which of :data:`VECTOR_FLAGS` it has."""
     import torch
 
-    model, flags = numerics.cpuinfo()
-    return {"model": model, "isa": torch.backends.cpu.get_cpu_capability(),
-            "flags": [f for f in VECTOR_FLAGS if f in flags]}
+    info = numerics.cpuinfo()
+    return {"model": info.model, "family": info.family, "model_number": info.model_number,
+            "isa": torch.backends.cpu.get_cpu_capability(), "flags": [f for f in VECTOR_FLAGS if f in info.flags]}
 
 
 def entry(start_update: int) -> dict[str, Any]:
