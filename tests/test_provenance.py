@@ -90,7 +90,10 @@ def test_entry_names_the_cpu_and_the_isa_the_kernels_ran_on():
         text = f.read()
     assert got["model"] and got["model"] in text
     first = text.split("\n\n")[0]  # the first CPU's block
-    assert f"cpu family\t: {got['family']}\n" in first and f"\nmodel\t\t: {got['model_number']}\n" in first
+    if "cpu family" in first:  # x86's; other architectures have no family number
+        assert f"cpu family\t: {got['family']}\n" in first and f"\nmodel\t\t: {got['model_number']}\n" in first
+    else:
+        assert got["family"] is None
     flags = set(next(line for line in text.splitlines() if line.startswith("flags")).split(":", 1)[1].split())
     assert got["flags"] == [f for f in P.VECTOR_FLAGS if f in flags] and got["flags"]
 
