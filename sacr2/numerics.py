@@ -45,6 +45,11 @@ class CPUInfo(NamedTuple):
     model_number: int | None = None
 
 
+def generation(family: int | None, model_number: int | None) -> str:
+    """"family 23 model 1", or "" where the numbers are unknown: how reports name a CPU's generation."""
+    return "" if family is None else f"family {family} model {model_number}"
+
+
 def cpuinfo() -> CPUInfo:
     """This machine's :class:`CPUInfo`; where /proc/cpuinfo cannot be read, the platform's processor
     or machine name and no flags."""

@@ -9,7 +9,7 @@ from collections.abc import Callable, Mapping
 
 import torch
 
-from sacr2.numerics import cpuinfo
+from sacr2.numerics import cpuinfo, generation
 
 # A timed implementation: run(n) performs n units of work (updates, env steps).
 Runner = Callable[[int], None]
@@ -107,7 +107,8 @@ def paired_costs(rounds: Mapping[str, list[float]], base: str) -> dict[str, floa
 def cpu_model() -> str:
     """The model name, with the family and model numbers that tell its generations apart."""
     info = cpuinfo()
-    return info.model if info.family is None else f"{info.model} (family {info.family} model {info.model_number})"
+    gen = generation(info.family, info.model_number)
+    return f"{info.model} ({gen})" if gen else info.model
 
 
 def load_average() -> list[float] | None:

@@ -20,6 +20,7 @@ from typing import Sequence
 import pandas as pd
 
 from sacr2.log.provenance import read_provenance
+from sacr2.numerics import generation
 
 from .archive import KEPT_COLUMNS
 from .runs import METRICS_FILES, FiguresError, metrics_file, one_line_errors, read_metrics
@@ -70,11 +71,6 @@ def _scalars(folder: Path) -> pd.DataFrame | None:
     return None if text is None else pd.read_csv(io.StringIO(text))
 
 
-def _generation(cpu: dict) -> str:
-    """"family 23 model 1, " where the entry records them (entries before that have only the name)."""
-    return f"family {cpu['family']} model {cpu['model_number']}, " if cpu.get("family") is not None else ""
-
-
 def _machine(folder: Path) -> str:
     try:
         entries = read_provenance(folder)
@@ -86,7 +82,9 @@ def _machine(folder: Path) -> str:
     for e in entries:
         cpu = e.get("cpu")  # entries older than the CPU's record have none
         mode = e.get("numerics", {}).get("mode", "native")
-        seen.append(f"{cpu['model']} ({_generation(cpu)}{cpu['isa']})" if cpu else "CPU not recorded")
+        # entries before the family and model numbers were recorded have only the name
+        gen = generation(cpu.get("family"), cpu.get("model_number")) if cpu else ""
+        seen.append(f"{cpu['model']} ({gen + ', ' if gen else ''}{cpu['isa']})" if cpu else "CPU not recorded")
         seen[-1] += f", numerics={mode}"
     return "; then ".join(dict.fromkeys(seen))
 
