@@ -50,6 +50,12 @@ def generation(family: int | None, model_number: int | None) -> str:
     return "" if family is None else f"family {family} model {model_number}"
 
 
+def widest_vectors(flags: set[str] | list[str]) -> str:
+    """"AVX-512", "AVX2" or "" (narrower or unknown): the widest vector unit the CPU has, which is not
+    what a run used where portable mode caps the kernels at AVX2."""
+    return "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else ""
+
+
 def cpuinfo() -> CPUInfo:
     """This machine's :class:`CPUInfo`; where /proc/cpuinfo cannot be read, the platform's processor
     or machine name and no flags."""

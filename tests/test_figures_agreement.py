@@ -33,3 +33,18 @@ def test_cli_exit_status_and_lines(tmp_path, capsys):
     assert main([str(a), str(write(tmp_path / "b", later))]) == 1
     assert "episodes: the first 3 of 4 agree; they part at row 4 (env_step 200 vs 250)" in capsys.readouterr().out
     assert main([str(a), str(tmp_path / "missing")]) == 2
+
+
+def test_machine_line_tells_the_cpus_vectors_from_the_kernels_it_ran(tmp_path, capsys):
+    import yaml
+
+    a, b = write(tmp_path / "a", EPISODES), write(tmp_path / "b", EPISODES)
+    capped = {"model": "AMD EPYC", "family": 25, "model_number": 17, "isa": "AVX2",
+              "flags": ["avx2", "fma", "avx512f", "avx512bw"]}
+    old = {"model": "AMD EPYC", "isa": "AVX2", "flags": ["avx2", "fma"]}  # before family and model numbers
+    (a / "provenance.yaml").write_text(yaml.safe_dump([{"cpu": old, "numerics": {"mode": "portable"}}]))
+    (b / "provenance.yaml").write_text(yaml.safe_dump([{"cpu": capped, "numerics": {"mode": "portable"}}]))
+    assert main([str(a), str(b)]) == 0
+    out = capsys.readouterr().out
+    assert "AMD EPYC (AVX2 CPU, ATen AVX2 kernels), numerics=portable" in out
+    assert "AMD EPYC (family 25 model 17, AVX-512 CPU, ATen AVX2 kernels), numerics=portable" in out

@@ -20,7 +20,7 @@ from typing import Sequence
 import pandas as pd
 
 from sacr2.log.provenance import read_provenance
-from sacr2.numerics import generation
+from sacr2.numerics import generation, widest_vectors
 
 from .archive import KEPT_COLUMNS
 from .runs import METRICS_FILES, FiguresError, metrics_file, one_line_errors, read_metrics
@@ -82,9 +82,15 @@ def _machine(folder: Path) -> str:
     for e in entries:
         cpu = e.get("cpu")  # entries older than the CPU's record have none
         mode = e.get("numerics", {}).get("mode", "native")
-        # entries before the family and model numbers were recorded have only the name
-        gen = generation(cpu.get("family"), cpu.get("model_number")) if cpu else ""
-        seen.append(f"{cpu['model']} ({gen + ', ' if gen else ''}{cpu['isa']})" if cpu else "CPU not recorded")
+        if cpu:
+            # what the CPU has beside what ATen ran (capped, an AVX-512 CPU runs AVX2 kernels); entries
+            # before the family and model numbers were recorded have only the name
+            has = widest_vectors(cpu.get("flags", []))
+            parts = [generation(cpu.get("family"), cpu.get("model_number")), has and f"{has} CPU",
+                     f"ATen {cpu['isa']} kernels"]
+            seen.append(f"{cpu['model']} ({', '.join(p for p in parts if p)})")
+        else:
+            seen.append("CPU not recorded")
         seen[-1] += f", numerics={mode}"
     return "; then ".join(dict.fromkeys(seen))
 
