@@ -50,6 +50,18 @@ def generation(family: int | None, model_number: int | None) -> str:
     return "" if family is None else f"family {family} model {model_number}"
 
 
+# AMD's family numbers (0x17, 0x19) are AMD's own (Intel's x86-64 CPUs are family 6), so the pair
+# names a generation without the vendor: the ones this project's machines have been
+MICROARCHITECTURES = {(23, 1): "Zen 1", (25, 1): "Zen 3", (25, 17): "Zen 4"}
+
+
+def cpu_label(model: str, family: int | None, model_number: int | None) -> str:
+    """"AMD EPYC Zen 4" where the generation is known, "Intel Xeon family 6 model 85" where only its
+    numbers are, the model name alone where neither is: how a table names the CPU a figure came from."""
+    name = MICROARCHITECTURES.get((family, model_number)) or generation(family, model_number)
+    return f"{model} {name}" if name else model
+
+
 def widest_vectors(flags: set[str] | list[str]) -> str:
     """"AVX-512", "AVX2" or "" (narrower or unknown): the widest vector unit the CPU has, which is not
     what a run used where portable mode caps the kernels at AVX2."""

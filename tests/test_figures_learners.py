@@ -59,7 +59,27 @@ def test_learners_table_by_hand(learners):
     assert (x["updates_by_h"], y["updates_by_h"]) == (600, 300)
     # wall time: only Y seed 0 has a log
     assert (y["wall_n"], x["wall_n"]) == (1, 0)
-    assert y["wall_h_mean"] == pytest.approx(LOG_SECONDS / 3600)
+    assert y["wall_by_cpu"] == f"{LOG_SECONDS / 3600:.2f} on a CPU not recorded" and x["wall_by_cpu"] is None
+
+
+def test_wall_times_are_told_per_cpu_never_averaged_across(learners):
+    import yaml
+
+    tmp, _ = learners
+    zen1 = {"model": "AMD EPYC", "family": 23, "model_number": 1, "isa": "AVX2", "flags": []}
+    zen4 = {**zen1, "family": 25, "model_number": 17}
+    xeon = {"model": "Intel Xeon", "family": 6, "model_number": 85, "isa": "AVX512", "flags": []}
+    cpus = {"y_s0": [zen1], "y_s1": [zen4, zen4], "x_s0": [zen4], "x_s1": [zen4, xeon]}  # x_s1 resumed on a Xeon
+    seconds = {"y_s0": 7200, "y_s1": 1800, "x_s0": 3600, "x_s1": 5400}
+    for run, entries in cpus.items():
+        (tmp / run / "provenance.yaml").write_text(yaml.safe_dump([{"cpu": c} for c in entries]))
+        (tmp / run / wall_time.RECORD).write_text(wall_time.record_text(seconds[run]))
+    variants = {v.algo: v for v in group_runs(load_runs([tmp], warn=lambda *_: None))}
+    t = learners_table([("X", variants["sac_demo_star"]), ("Y", variants["sac"])], "X", window=4, reps=50)
+    y, x = t.set_index("learner").loc["Y"], t.set_index("learner").loc["X"]
+    assert y["wall_by_cpu"] == "2.00 on AMD EPYC Zen 1; 0.50 on AMD EPYC Zen 4"
+    assert x["wall_by_cpu"] == "1.00 on AMD EPYC Zen 4; 1.50 on AMD EPYC Zen 4 then Intel Xeon family 6 model 85"
+    assert (x["wall_n"], y["wall_n"]) == (2, 2)
 
 
 def test_reference_must_be_a_member(learners):

@@ -11,8 +11,8 @@ counts over its whole run. Columns, per learner (mean ± s.e. over seeds unless 
   chance that a random seed of this learner beats a random seed of the reference [95% CI];
 * **updates by H**: the gradient updates the schedule makes by then (:mod:`sacr2.schedule`), since
   on a CPU the updates are the cost;
-* **wall time per run**: the training time of the whole run (:mod:`.wall_time`), on the machine its
-  records name.
+* **wall time per run**: the training time of the whole run (:mod:`.wall_time`), per CPU that its
+  records name, since a run's hours are the machine's as much as the learner's.
 """
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from sacr2.log.provenance import read_provenance
+from sacr2.numerics import cpu_label
 from sacr2.schedule import schedule_of, updates_at
 
 from .curves import mean_se, run_curve
@@ -53,8 +54,10 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
         a = iqm_ci(aucs[name], reps=reps, seed=seed)
         poi = (math.nan,) * 3 if name == reference else probability_of_improvement(
             aucs[name], aucs[reference], reps=reps, seed=seed)
-        walls = [r.wall_s for r in v.runs if r.wall_s is not None]
-        w_mean, w_se = mean_se(np.array(walls) / 3600) if walls else (math.nan, math.nan)
+        by_cpu: dict[str, list[float]] = {}
+        for r in v.runs:
+            if r.wall_s is not None:
+                by_cpu.setdefault(_cpu(r) or "a CPU not recorded", []).append(r.wall_s / 3600)
         rows.append({
             "learner": name, "n_seeds": len(v.runs), "n_solved": len(steps),
             f"steps_to_{pct}_mean": float(s_mean), f"steps_to_{pct}_se": float(s_se),
@@ -62,16 +65,29 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
             "auc_iqm": a[0], "auc_ci_low": a[1], "auc_ci_high": a[2],
             "p_better": poi[0], "p_better_ci_low": poi[1], "p_better_ci_high": poi[2],
             "updates_by_h": int(updates_at(horizon, **schedule_of(v.flat))),
-            "wall_h_mean": float(w_mean), "wall_h_se": float(w_se), "wall_n": len(walls),
-            "cpu": ", ".join(sorted({c for r in v.runs for c in _cpus(r)})) or None,
+            "wall_n": sum(map(len, by_cpu.values())),
+            "wall_by_cpu": _walls_text(by_cpu),
             "horizon": float(horizon), "reference": reference,
         })
     return pd.DataFrame(rows)
 
 
-def _cpus(run) -> list[str]:
-    """The CPU models a run's provenance names (records made before it recorded one name none)."""
-    return [e["cpu"]["model"] for e in read_provenance(run.path) if isinstance(e, dict) and isinstance(e.get("cpu"), dict)]
+def _walls_text(by_cpu: dict[str, list[float]]) -> str | None:
+    """"0.80 ± 0.01 on AMD EPYC Zen 4 (2 runs); 2.38 on AMD EPYC Zen 1": hours per CPU, never averaged
+    across CPUs."""
+    parts = []
+    for cpu, hours in sorted(by_cpu.items()):
+        m, se = mean_se(hours)
+        parts.append(f"{plus_minus(float(m), float(se), '.2f')} on {cpu}" + (f" ({len(hours)} runs)" if len(hours) > 1 else ""))
+    return "; ".join(parts) or None
+
+
+def _cpu(run) -> str | None:
+    """The CPU a run's provenance names, "A then B" where it was resumed on another; None for records
+    made before runs recorded one."""
+    seen = [cpu_label(c["model"], c.get("family"), c.get("model_number"))
+            for e in read_provenance(run.path) if isinstance(e, dict) and isinstance(c := e.get("cpu"), dict)]
+    return " then ".join(dict.fromkeys(seen)) or None
 
 
 def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, threshold: float = 0.9) -> str:
@@ -88,18 +104,17 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
         at = plus_minus(r["success_at_h_mean"], r["success_at_h_se"], ".2f")
         a = f"{r['auc_iqm']:.2f} [{r['auc_ci_low']:.2f}, {r['auc_ci_high']:.2f}]"
         p = "—" if math.isnan(r["p_better"]) else f"{r['p_better']:.2f} [{r['p_better_ci_low']:.2f}, {r['p_better_ci_high']:.2f}]"
-        wall = plus_minus(r["wall_h_mean"], r["wall_h_se"], ".2f")
+        wall = r["wall_by_cpu"] or "—"
         if 0 < r["wall_n"] < r["n_seeds"]:
-            wall += f" ({r['wall_n']}/{r['n_seeds']})"
+            wall += f" ({r['wall_n']} of {r['n_seeds']} seeds)"
         lines.append(f"| {r['learner']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {at} | {a} "
                      f"| {p} | {r['updates_by_h']:,} | {wall} |")
-    cpus = sorted({c for c in table["cpu"].dropna() for c in c.split(", ")})
     lines += ["",
               f"Every column but *env steps to {pct}%* is read at {h:,.0f} env steps, the shortest run's end, "
               f"so that a learner run for longer is not credited for it. Success is over a rolling window of "
               f"{window} episodes. *AUC*: the area under that curve to {h / 1000:,.0f}k, over "
               f"{h / 1000:,.0f}k. *P(better)*: rliable's probability of improvement on that AUC, the chance "
               f"that a seed of the learner beats a seed of {ref}. *Wall time*: the whole run's training time "
-              f"from its log" + (f", on {' and '.join(cpus)}" if cpus else "") + ".",
+              "from its log, per CPU that the run's provenance names (runs here are two at a time).",
               ""]
     return "\n".join(lines)

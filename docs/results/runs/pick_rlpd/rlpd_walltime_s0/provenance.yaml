@@ -17,6 +17,10 @@
     - avx2
     - fma
     - f16c
+    family: 25
+    model_number: 1
+    numbers_from: added afterwards from the closing note of the session that ran it
+      (AMD EPYC Zen 3); the code at 47be334 did not record the numbers
   numerics:
     mode: native
     env:
@@ -44,6 +48,10 @@
     - avx2
     - fma
     - f16c
+    family: 25
+    model_number: 1
+    numbers_from: added afterwards from the closing note of the session that ran it
+      (AMD EPYC Zen 3); the code at 47be334 did not record the numbers
   numerics:
     mode: native
     env:

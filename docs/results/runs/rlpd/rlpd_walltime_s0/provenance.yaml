@@ -17,6 +17,10 @@
     - avx2
     - fma
     - f16c
+    family: 23
+    model_number: 1
+    numbers_from: added afterwards from the closing note of the session that ran it
+      (AMD EPYC Zen 1); the code at 47be334 did not record the numbers
   numerics:
     mode: native
     env:
