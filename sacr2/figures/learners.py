@@ -115,6 +115,6 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
               f"{window} episodes. *AUC*: the area under that curve to {h / 1000:,.0f}k, over "
               f"{h / 1000:,.0f}k. *P(better)*: rliable's probability of improvement on that AUC, the chance "
               f"that a seed of the learner beats a seed of {ref}. *Wall time*: the whole run's training time "
-              "from its log, per CPU that the run's provenance names (runs here are two at a time).",
+              "from its log, per CPU that the run's provenance names.",
               ""]
     return "\n".join(lines)
