@@ -1,0 +1,7 @@
+- variant=sac_demo_star
+- seed=3
+- +experiment=pick_floor
+- algo.entropy_backup=False
+- budget.updates=100000
+- algo.compile=True
+- logger.rollout_every=2000
