@@ -73,7 +73,7 @@ def test_a_fresh_clone_is_a_dvc_project_whose_demo_stage_runs(clone):
     dvc init), lists every stage and runs one demos stage with the clone's code; what it writes is
     ignored by git but the lock file."""
     assert (clone / ".dvc" / "config").is_file() and "analytics = false" in (clone / ".dvc" / "config").read_text()
-    assert (clone / "outputs" / "README.md").is_file()
+    assert not (clone / "outputs").exists()  # generated only: nothing under it is tracked (docs/outputs.md)
     listed = dvc(clone, "stage", "list")
     assert listed.returncode == 0, listed.stdout + listed.stderr
     stages = [line.split()[0] for line in listed.stdout.splitlines() if line.strip()]
