@@ -14,7 +14,7 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from sacr2.keys import KEYS
+from sacr2.keys import KEYS, Key
 from sacr2.rules import NUMBER, UNIT, Rule
 
 
@@ -86,17 +86,31 @@ def _check_box(low: Any, high: Any) -> None:
                           "expected two 3-vectors with low <= high")
 
 
+def _required(cfg: DictConfig, declared: Key) -> bool:
+    if declared.optional:
+        return False
+    if declared.where is None:
+        return True
+    present, value = _get(cfg, declared.where[0])
+    return present and value == declared.where[1]
+
+
 def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[str] = ()) -> None:
-    """Raise ConfigError on the first value that breaks a rule; absent optional keys are skipped.
+    """Raise ConfigError on the first value that breaks a rule, or the first required key that is
+    absent (all but the optional ones, and those whose ``where`` the config does not meet).
 
     ``added``: the keys the command line added with ``+``/``++``, checked against ``schema``
     (see ``check_added_keys``) before any value.
     """
     check_added_keys(added, schema)
-    for key, (ok, allowed) in RULES.items():
+    for key, declared in KEYS.items():
         present, value = _get(cfg, key)
-        if present and not ok(value):
-            raise ConfigError(f"{key}={value!r} is invalid: expected {allowed}")
+        if present and not declared.rule.check(value):
+            raise ConfigError(f"{key}={value!r} is invalid: expected {declared.rule.text}")
+        if not present and _required(cfg, declared):
+            scope = f" with {declared.where[0]}={declared.where[1]}" if declared.where else ""
+            raise ConfigError(f"{key} is missing: expected {declared.rule.text} (every shipped config{scope} "
+                              f"sets it; add it to the file that left it out)")
     if cfg.algo.batch_size > cfg.buffer.capacity:
         raise ConfigError(f"algo.batch_size={cfg.algo.batch_size} is invalid: expected at most "
                           f"buffer.capacity={cfg.buffer.capacity}, the most transitions the replay holds")

@@ -12,6 +12,10 @@ A declaration holds what the code needs to know of a key besides its value:
   behaviour (``sacr2.config_upgrade``); ``was``: for a key split out of an older one, that key.
   ``older`` is history, not the default: a later change of default must not change old records.
 * ``optional``: read with a default although no config file sets it, so ``+key=value`` may add it.
+  Every other key is required: ``sacr2.config.validate`` refuses a config without it, so that a
+  user's own group file that leaves one out stops at once instead of running on a silent default.
+* ``where``: ``(key, value)`` for a key that belongs to one choice of a group (the planner's
+  settings, the reach's ball): required where that key holds that value, and free elsewhere.
 
 Nothing here imports the agent or torch: the figures read records through this table.
 """
@@ -43,6 +47,7 @@ class Key:
     older: Any = NEW
     was: str | None = None
     optional: bool = False
+    where: tuple[str, Any] | None = None
 
 
 def _compile_choice(setting: Any, updates: int) -> bool:
@@ -60,6 +65,9 @@ def _float_or_none(value: Any, _updates: int) -> float | None:
 DEVICE = Rule(lambda v: isinstance(v, str) and (v in ("cpu", "cuda") or (v.startswith("cuda:") and v[5:].isdigit())),
               "cpu, cuda or cuda:N")
 TRAJECTORY_FILE = or_null(text("a ManiSkill trajectory file (.h5), demo=file's input"))
+PLANNED = ("demo.source", "planner")        # the motion planner's keys (conf/demo/planner.yaml)
+REACH = ("task.id", "ReachTarget-v1")       # the reach's ball (conf/task/reach.yaml)
+PICK = ("task.id", "PickCube-v1")           # the pick's demo script (conf/task/pick.yaml)
 
 KEYS: dict[str, Key] = {
     # -- the run (conf/config.yaml)
@@ -75,7 +83,7 @@ KEYS: dict[str, Key] = {
     "logger.spawn": Key(BOOL),
     "logger.rollout_every": Key(NON_NEGATIVE_INT),
     "logger.progress": Key(Rule(lambda v: v == "auto" or isinstance(v, bool), "auto, true or false")),
-    "logger.progress_every_s": Key(POSITIVE),
+    "logger.progress_every_s": Key(POSITIVE, older=60),
     # -- the algorithm (conf/algo/sac.yaml, the presets over it)
     "algo.name": Key(text("the preset's name, in run folders' names")),
     "algo.gamma": Key(OPEN_UNIT, "gamma"),
@@ -134,20 +142,20 @@ KEYS: dict[str, Key] = {
     "demo.initial": Key(NON_NEGATIVE_INT),
     "demo.ratio": Key(Rule(lambda v: NUMBER.check(v) and 0 <= v < 1, "a number in [0, 1)")),
     "demo.seed": Key(NON_NEGATIVE_INT),
-    "demo.keep_failures": Key(BOOL),
-    "demo.max_attempts": Key(or_null(POSITIVE_INT)),
-    "demo.planner.ik_tol": Key(POSITIVE),
-    "demo.planner.ik_iters": Key(POSITIVE_INT),
-    "demo.planner.ik_damping": Key(NON_NEGATIVE),
-    "demo.planner.ik_restarts": Key(NON_NEGATIVE_INT),
-    "demo.planner.ik_null_gain": Key(NON_NEGATIVE),
-    "demo.planner.check_resolution": Key(POSITIVE),
-    "demo.planner.rrt_timeout": Key(POSITIVE),
-    "demo.planner.v_max": Key(POSITIVE),
-    "demo.planner.a_max": Key(POSITIVE),
-    "demo.planner.dt": Key(POSITIVE),
-    "demo.planner.goal_depth": Key(or_null(NON_NEGATIVE), older=None),
-    "demo.planner.goal_samples": Key(POSITIVE_INT, older=1),
+    "demo.keep_failures": Key(BOOL, where=PLANNED),
+    "demo.max_attempts": Key(or_null(POSITIVE_INT), where=PLANNED),
+    "demo.planner.ik_tol": Key(POSITIVE, where=PLANNED),
+    "demo.planner.ik_iters": Key(POSITIVE_INT, where=PLANNED),
+    "demo.planner.ik_damping": Key(NON_NEGATIVE, where=PLANNED),
+    "demo.planner.ik_restarts": Key(NON_NEGATIVE_INT, where=PLANNED),
+    "demo.planner.ik_null_gain": Key(NON_NEGATIVE, where=PLANNED),
+    "demo.planner.check_resolution": Key(POSITIVE, where=PLANNED),
+    "demo.planner.rrt_timeout": Key(POSITIVE, where=PLANNED),
+    "demo.planner.v_max": Key(POSITIVE, where=PLANNED),
+    "demo.planner.a_max": Key(POSITIVE, where=PLANNED),
+    "demo.planner.dt": Key(POSITIVE, where=PLANNED),
+    "demo.planner.goal_depth": Key(or_null(NON_NEGATIVE), older=None, where=PLANNED),
+    "demo.planner.goal_samples": Key(POSITIVE_INT, older=1, where=PLANNED),
     # -- the budget (conf/budget/)
     "budget.updates": Key(POSITIVE_INT),
     "budget.warmup_scale": Key(NON_NEGATIVE),
@@ -162,17 +170,17 @@ KEYS: dict[str, Key] = {
     "task.sim_backend": Key(one_of("auto", "physx_cpu", "cpu", "physx_cuda", "cuda", "gpu")),
     "task.render_backend": Key(text("a SAPIEN render backend (cpu, gpu, ...)"), optional=True),
     "task.render_size": Key(POSITIVE_INT),
-    "task.target_radius": Key(POSITIVE),       # the reach's ball
-    "task.target_low": Key(VECTOR3),
-    "task.target_high": Key(VECTOR3),
-    "task.grasp.pregrasp": Key(POSITIVE),       # the pick's demo script
-    "task.grasp.height": Key(NUMBER),
-    "task.grasp.settle_steps": Key(NON_NEGATIVE_INT),
-    "task.grasp.close_steps": Key(POSITIVE_INT),
-    "task.grasp.lift": Key(POSITIVE),
-    "task.grasp.clearance": Key(NON_NEGATIVE),
-    "task.grasp.v_max": Key(POSITIVE),
-    "task.grasp.a_max": Key(POSITIVE),
+    "task.target_radius": Key(POSITIVE, where=REACH),       # the reach's ball
+    "task.target_low": Key(VECTOR3, where=REACH),
+    "task.target_high": Key(VECTOR3, where=REACH),
+    "task.grasp.pregrasp": Key(POSITIVE, where=PICK),       # the pick's demo script
+    "task.grasp.height": Key(NUMBER, where=PICK),
+    "task.grasp.settle_steps": Key(NON_NEGATIVE_INT, where=PICK),
+    "task.grasp.close_steps": Key(POSITIVE_INT, where=PICK),
+    "task.grasp.lift": Key(POSITIVE, where=PICK),
+    "task.grasp.clearance": Key(NON_NEGATIVE, where=PICK),
+    "task.grasp.v_max": Key(POSITIVE, where=PICK),
+    "task.grasp.a_max": Key(POSITIVE, where=PICK),
 }
 
 # The keys that feed the agent, by the SACConfig field each sets.

@@ -91,7 +91,7 @@ class Trainer:
         # Adam's moments of parameters whose gradient stays zero (dead ReLUs) decay into the
         # denormal range, where x86 arithmetic is ~100x slower: without this a paper run's updates
         # slow down ~4x after the first thousands. Values under 1e-38 become zero (they are noise).
-        torch.set_flush_denormal(bool(cfg.get("flush_denormal", True)))
+        torch.set_flush_denormal(bool(cfg.flush_denormal))
         self.device = torch.device(cfg.device)
         self.generator = seed_everything(cfg.seed)
         algo = cfg.algo
@@ -122,7 +122,7 @@ class Trainer:
         log.info("update: %s (%s)", "compiled" if self.agent.cfg.compile else "eager",
                  choose_compile(algo.compile, total)[1])
         self.replay = build_replay(cfg.buffer, self.obs_dim, self.act_dim, self.device, total)
-        self.feeder = DemoFeeder(self.demos, cfg.demo.get("initial", 0), cfg.demo.get("ratio", 0.0))
+        self.feeder = DemoFeeder(self.demos, cfg.demo.initial, cfg.demo.ratio)
         self.collector = EpisodeCollector(
             self.env, lambda k: derive_seed(cfg.seed, "episode", k),
             self._start_from_demo if (self.demos and algo.reset_to_demo > 0) else None,
@@ -316,7 +316,7 @@ class Trainer:
         cfg, count = self.cfg, self.count
         bar = progress_bar(self.pretrain_updates + cfg.budget.updates, f"{cfg.algo.name} s{cfg.seed}",
                            cfg.logger.progress, status=lambda: (self.env_steps, self._bar_postfix),
-                           every_s=float(cfg.logger.get("progress_every_s", 60)),
+                           every_s=float(cfg.logger.progress_every_s),
                            initial=count.pretrain_updates + count.online_updates)
         try:
             self._run_phases(bar)

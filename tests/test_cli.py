@@ -125,6 +125,16 @@ def test_bad_config_is_one_clear_line(args, needle, tmp_path):
     assert not (tmp_path / "run" / "metrics.csv").exists()  # stopped before any work
 
 
+
+def test_a_config_that_leaves_a_key_out_is_one_line(tmp_path):
+    """A user's own demo file without ``initial`` once ran on a silent 0, and no demo ever entered
+    the buffer. Hydra's delete override composes the same config from the shipped files."""
+    proc = run_cli("demo=file", "~demo.initial", "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}",
+                   cwd=ROOT, timeout=120)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "demo.initial is missing: expected an integer >= 0 (every shipped config sets it" in proc.stderr
+    assert not (tmp_path / "run" / "metrics.csv").exists()
+
 # -------------------------------------------------------------------------- the README's own commands
 # What each documented command gets appended, and nothing else: a budget a test can afford.
 SMALL = {

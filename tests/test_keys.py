@@ -3,12 +3,13 @@ name the SACConfig field they feed, and conf/algo/sac.yaml states those fields' 
 from __future__ import annotations
 
 import dataclasses
+import re
 from functools import cache
 from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf, open_dict
 
 from sacr2.agent import SACConfig
 from sacr2.config import RULES, validate
@@ -108,3 +109,48 @@ def test_a_key_once_unruled_now_refuses_a_bad_value(key, value):
     OmegaConf.update(cfg, key, value)
     with pytest.raises(ConfigError, match=rf"^{key}=.* is invalid: expected "):
         validate(cfg)
+
+
+@pytest.mark.parametrize("overrides, key, scope", [
+    (("demo=file",), "demo.initial", ""),                 # once read as 0: no demos in the buffer at all
+    (("demo=planner",), "demo.ratio", ""),
+    ((), "flush_denormal", ""),
+    ((), "logger.progress_every_s", ""),
+    (("demo=planner",), "demo.planner.ik_tol", " with demo.source=planner"),
+    (("task=reach",), "task.target_low", " with task.id=ReachTarget-v1"),
+    (("task=pick",), "task.grasp.lift", " with task.id=PickCube-v1"),
+])
+def test_a_required_key_left_out_is_refused_by_name(overrides, key, scope):
+    from sacr2.config import ConfigError
+
+    cfg = _compose(*overrides)
+    parent, _, leaf = key.rpartition(".")
+    node = OmegaConf.select(cfg, parent) if parent else cfg
+    with open_dict(node):
+        del node[leaf]
+    with pytest.raises(ConfigError, match=rf"^{re.escape(key)} is missing: expected .* \(every shipped config"
+                                          rf"{re.escape(scope)} sets it"):
+        validate(cfg)
+
+
+@pytest.mark.parametrize("overrides, absent", [
+    (("demo=file",), "demo.planner"),       # the planner's settings belong to demo=planner alone
+    (("demo=none",), "demo.keep_failures"),
+    (("task=pick",), "task.target_low"),    # the reach's ball is not the pick's
+    (("task=reach",), "task.grasp"),
+])
+def test_a_key_of_another_choice_may_be_absent(overrides, absent):
+    cfg = _compose(*overrides)
+    assert OmegaConf.select(cfg, absent) is None
+    validate(cfg)
+
+
+def test_every_recorded_config_read_as_declared_keeps_every_rule():
+    """A record's config, upgraded, is what resume= checks: keys added after it was made are filled
+    with their ``older`` value, so requiring every key refuses no run folder made before it."""
+    from sacr2.config_upgrade import upgrade
+
+    configs = sorted((ROOT / "docs" / "results" / "runs").glob("*/*/.hydra/config.yaml"))
+    assert len(configs) > 100
+    for path in configs:
+        validate(OmegaConf.create(upgrade(OmegaConf.load(path))))
