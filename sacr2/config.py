@@ -15,15 +15,12 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2.keys import KEYS, Key
-from sacr2.rules import NUMBER, UNIT, Rule
+from sacr2.rules import NUMBER, UNIT
 
 
 class ConfigError(ValueError):
     """A value in the config that cannot be used; the message names the key."""
 
-
-# Each key's rule, from its one declaration (sacr2.keys).
-RULES: dict[str, Rule] = {key: k.rule for key, k in KEYS.items()}
 
 # Keys the run reads (with a default) although no config file sets them: besides the files' own
 # keys, the only ones ``+key=value`` may add.

@@ -12,7 +12,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from sacr2.agent import SACConfig
-from sacr2.config import RULES, validate
+from sacr2.config import validate
 from sacr2.config_upgrade import ADDED, flatten
 from sacr2.keys import AGENT_FIELDS, KEYS, NEW
 
@@ -56,7 +56,7 @@ def _leaves(cfg: DictConfig) -> dict:
 
 
 def test_every_key_of_every_composed_config_has_a_rule():
-    missing = {key: combo for combo, cfg in _composed().items() for key in _leaves(cfg) if key not in RULES}
+    missing = {key: combo for combo, cfg in _composed().items() for key in _leaves(cfg) if key not in KEYS}
     assert not missing, f"keys without a rule in sacr2.keys (with a config that has them): {missing}"
 
 
@@ -95,7 +95,7 @@ def test_algo_sac_states_the_agents_defaults_and_declares_each_of_its_keys():
 def test_older_records_read_as_declared_and_each_value_keeps_its_rule():
     assert ADDED == {key: k.older for key, k in KEYS.items() if k.older is not NEW}
     for key, value in ADDED.items():
-        assert RULES[key].check(value), (key, value)
+        assert KEYS[key].rule.check(value), (key, value)
 
 
 @pytest.mark.parametrize("key, value", [
