@@ -222,10 +222,36 @@ def hydra_argv(argv: list[str]) -> list[str]:
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
-def check_group_options(overrides: list[str], conf: Path = CONF) -> None:
+def search_paths(args: list[str]) -> list[str]:
+    """Where a user's own group files are, besides conf/: the entries of ``hydra.searchpath=[...]``
+    as typed, then the folder of ``--config-dir`` (Hydra's ``-cd``). The checks below look there
+    too, so they accept what Hydra's job will find."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    paths: list[str] = []
+    typed = [a for a in args if a.lstrip("+").split("=", 1)[0] == "hydra.searchpath"]
+    if typed:
+        try:
+            value = OverridesParser.create().parse_override(typed[-1].lstrip("+")).value()
+        except HydraException:
+            value = None   # Hydra reports a malformed override itself
+        paths += [str(v) for v in value] if isinstance(value, list) else []
+    return paths + [f"file://{Path(a.split('=', 1)[1]).resolve()}" for a in args if a.startswith("--config-dir=")]
+
+
+def _searchpath_override(paths: list[str]) -> list[str]:
+    quoted = ", ".join("'" + p.replace("\\", "\\\\").replace("'", "\\'") + "'" for p in paths)
+    return [f"hydra.searchpath=[{quoted}]"] if paths else []
+
+
+def check_group_options(overrides: list[str], conf: Path = CONF, search: list[str] = ()) -> None:
     """Refuse an option of a config group (``variant=nope``, ``+experiment=nope``, each value of a
     sweep) that has no file, in one line naming it and the valid ones (Hydra would print its whole
-    list of options and overrides)."""
+    list of options and overrides). The options are Hydra's own: conf/'s, the launcher plugins',
+    and those under the ``search`` paths (``search_paths``)."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
 
@@ -233,54 +259,64 @@ def check_group_options(overrides: list[str], conf: Path = CONF) -> None:
         parsed = OverridesParser.create().parse_overrides(overrides)
     except HydraException:
         return  # Hydra reports a malformed override itself
-    for o in parsed:
-        group = conf / o.key_or_group
-        if o.is_delete() or "@" in o.key_or_group or not group.is_dir():
-            continue
-        values = list(o.sweep_iterator()) if o.is_sweep_override() else [o.value()]
-        valid = sorted(p.stem for p in group.glob("*.yaml"))
-        for value in values:
-            if isinstance(value, str) and value not in valid:
-                raise ConfigError(f"{o.key_or_group}={value} is not an option of {o.key_or_group}; valid: "
-                                  f"{', '.join(valid)} (conf/{o.key_or_group}/)")
-
-
-def check_override_keys(overrides: list[str], conf: Path = CONF) -> None:
-    """Refuse a plain ``key=value`` whose key the composed config lacks (``algo.batchsize=3``) in one
-    line naming the nearest valid key; Hydra's struct mode would refuse it in several. Composes the
-    config of the overrides' group options once, and only when a plain key is overridden. A sweep
-    of a group is checked on its first option, as Hydra's first job would be."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
-
-    try:
-        parsed = OverridesParser.create().parse_overrides(overrides)
-    except HydraException:
-        return  # Hydra reports a malformed override itself
-    groups, keys = [], []
-    for o in parsed:
-        if o.is_hydra_override():
-            continue
-        if (conf / o.key_or_group.split("@")[0]).is_dir():
-            groups.append(f"{o.get_key_element()}={next(iter(o.sweep_iterator()))}" if o.is_sweep_override()
-                          else o.input_line)
-        elif not (o.is_add() or o.is_force_add() or o.is_delete()):
-            keys.append(o.key_or_group)   # + and ++ keys: check_config, inside the job
-    if not keys:
+    parsed = [o for o in parsed if not o.is_delete() and "@" not in o.key_or_group and "." not in o.key_or_group]
+    if not parsed:
         return
     with initialize_config_dir(str(conf), version_base="1.3", job_name="check"):
-        schema = set(config_keys(compose(config_name="config", overrides=groups)))
+        loader = GlobalHydra.instance().config_loader()
+        for o in parsed:
+            group = o.key_or_group
+            valid = loader.get_group_options(group, config_name="config", overrides=_searchpath_override(list(search)))
+            if not valid:
+                continue   # not a group: a plain key, which check_override_keys reads
+            for value in list(o.sweep_iterator()) if o.is_sweep_override() else [o.value()]:
+                if isinstance(value, str) and value not in valid:
+                    where = ", ".join([f"conf/{group}/", *(f"{p.removeprefix('file://')}/{group}/" for p in search)])
+                    raise ConfigError(f"{group}={value} is not an option of {group}; valid: {', '.join(valid)} ({where})")
+
+
+def check_override_keys(overrides: list[str], conf: Path = CONF, search: list[str] = ()) -> None:
+    """Refuse a plain ``key=value`` whose key the composed config lacks (``algo.batchsize=3``) in one
+    line naming the nearest valid key; Hydra's struct mode would refuse it in several. Composes the
+    config of the overrides' group options once (with the ``search`` paths, as the job will), and
+    only when a plain key is overridden. A sweep of a group is checked on its first option, as
+    Hydra's first job would be."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except HydraException:
+        return  # Hydra reports a malformed override itself
+    search_override = _searchpath_override(list(search))
+    with initialize_config_dir(str(conf), version_base="1.3", job_name="check"):
+        loader = GlobalHydra.instance().config_loader()
+        groups, keys = [], []
+        for o in parsed:
+            if o.is_hydra_override():
+                continue
+            if loader.get_group_options(o.key_or_group.split("@")[0], config_name="config", overrides=search_override):
+                groups.append(f"{o.get_key_element()}={next(iter(o.sweep_iterator()))}" if o.is_sweep_override()
+                              else o.input_line)
+            elif not (o.is_add() or o.is_force_add() or o.is_delete()):
+                keys.append(o.key_or_group)   # + and ++ keys: check_config, inside the job
+        if not keys:
+            return
+        schema = set(config_keys(compose(config_name="config", overrides=search_override + groups)))
     check_plain_keys(keys, schema)
 
 
 def main() -> None:
     sys.argv[1:] = hydra_argv(sys.argv[1:])
+    overrides = [a for a in sys.argv[1:] if not a.startswith("-")]
     try:
-        check_group_options([a for a in sys.argv[1:] if not a.startswith("-")])
+        search = search_paths(sys.argv[1:])
+        check_group_options(overrides, search=search)
         if not any(a.startswith(("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"))
                    for a in sys.argv[1:]):   # another config than conf/config.yaml: Hydra's own check
-            check_override_keys([a for a in sys.argv[1:] if not a.startswith("-")])
+            check_override_keys(overrides, search=search)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)

@@ -236,6 +236,34 @@ def test_keys_added_legitimately_pass(args, tmp_path):
     assert proc.stderr.strip().splitlines()[-1] == "error: seed=-1 is invalid: expected an integer >= 0"
 
 
+def test_a_users_own_group_file_outside_conf_is_an_option(tmp_path):
+    """A group file in a user's own folder, found through Hydra's search path (hydra.searchpath or
+    -cd), was refused as "not an option": the check listed conf/ only. So were Hydra's own
+    launchers (hydra/launcher=basic). The key check composes with the user's file too."""
+    folder = tmp_path / "my_conf"
+    (folder / "demo").mkdir(parents=True)
+    (folder / "demo" / "mine.yaml").write_text(
+        (ROOT / "conf" / "demo" / "planner.yaml").read_text().replace("count: 1000", "count: 37"))
+    searchpath = f"hydra.searchpath=[file://{folder}]"
+    for how in ([searchpath], ["-cd", str(folder)]):
+        proc = run_cli(*how, "demo=mine", "demo.ratio=0.2", "--cfg", "job", cwd=tmp_path, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        demo = proc.stdout[proc.stdout.index("\ndemo:"):]
+        assert "  count: 37" in demo and "  ratio: 0.2" in demo   # the user's file, then the override
+
+    proc = run_cli(searchpath, "demo=nope", "--cfg", "job", cwd=tmp_path, timeout=120)
+    assert proc.returncode == 2 and proc.stderr.strip().splitlines() == [
+        f"error: demo=nope is not an option of demo; valid: file, mine, none, planner, planner_fast "
+        f"(conf/demo/, {folder}/demo/)"], proc.stderr
+    proc = run_cli(searchpath, "demo=mine", "demo.cont=3", "--cfg", "job", cwd=tmp_path, timeout=120)
+    assert proc.returncode == 2 and proc.stderr.strip().splitlines() == [
+        "error: demo.cont is not a key of the config; the nearest valid key is demo.count"], proc.stderr
+
+    proc = run_cli("hydra/launcher=basic", "--cfg", "hydra", cwd=tmp_path, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "basic_launcher.BasicLauncher" in proc.stdout
+
+
 def test_added_keys_are_checked_against_the_schema_and_optional_keys():
     schema = ["algo", "algo.batch_size", "algo.nstep", "algo.nstep.n"]
     check_added_keys(["algo.batch_size", "task.render_backend"], schema)

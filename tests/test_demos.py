@@ -399,20 +399,44 @@ def test_cli_writes_a_file_and_reports_n(tmp_path) -> None:
     assert not any(tmp_path.glob("*.log")) and not (tmp_path / "outputs").exists()
 
 
-def test_parallel_runs_share_one_generated_cache(tmp_path) -> None:
-    """Two runs of a sweep starting together on one cache path: one generates, the other waits and
-    reads the same file (before the lock, both wrote the same partial file and h5py failed)."""
+@pytest.mark.parametrize("first", ["run", "cli"])
+def test_parallel_runs_share_one_generated_cache(first, tmp_path) -> None:
+    """Two runs of a sweep starting together on one cache path, or the CLI with a run started
+    beside it: one generates, the other waits and reads the same file (before the lock, two runs
+    wrote the same partial file and h5py failed; before the CLI took it, a run beside the CLI
+    broke the CLI's file)."""
     script = ("import sys; from omegaconf import OmegaConf; from sacr2.demos import obtain_demos\n"
               f"cfg = OmegaConf.load({str(ROOT / 'conf' / 'demo' / 'planner.yaml')!r}); cfg.count = 4\n"
               "cfg.path = sys.argv[1]\n"
               f"task = OmegaConf.load({str(ROOT / 'conf' / 'task' / 'reach.yaml')!r})\n"
               "print(*[d.seed for d in obtain_demos(cfg, task)])\n")
     target = tmp_path / "shared.h5"
-    procs = [subprocess.Popen([sys.executable, "-c", script, str(target)], cwd=ROOT, text=True,
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(2)]
+    run = [sys.executable, "-c", script, str(target)]
+    cli = [sys.executable, "-m", "sacr2.demos", "task=reach", "demo.count=4", f"demo.path={target}"]
+    procs = [subprocess.Popen(cmd, cwd=ROOT, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+             for cmd in ([run, run] if first == "run" else [cli, run])]
     outs = [p.communicate(timeout=300) for p in procs]
     for p, (out, err) in zip(procs, outs):
         assert p.returncode == 0, err[-2000:]
-    seeds = [out.split() for out, _ in outs]
-    assert len(seeds[0]) == 4 and seeds[0] == seeds[1]
     assert not list(tmp_path.glob("*.partial*"))
+    seeds = outs[1][0].split()
+    assert len(seeds) == 4
+    assert [d.seed for d in load_demos(target)] == [int(s) for s in seeds]
+    if first == "run":
+        assert outs[0][0].split() == seeds
+
+
+def test_cli_keeps_a_file_of_other_parameters_unless_forced(tmp_path) -> None:
+    """demo.path names a file the user made with other parameters: the CLI once overwrote it."""
+    path = tmp_path / "mine.h5"
+    cmd = [sys.executable, "-m", "sacr2.demos", "task=reach", f"demo.path={path}"]
+    assert subprocess.run([*cmd, "demo.count=2"], capture_output=True, cwd=tmp_path, timeout=120).returncode == 0
+    before = path.read_bytes()
+    out = subprocess.run([*cmd, "demo.count=3"], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert "not generated with these task/demo parameters" in out.stderr and str(path) in out.stderr
+    assert path.read_bytes() == before
+    out = subprocess.run([*cmd, "demo.count=3", "force=true"], capture_output=True, text=True, cwd=tmp_path,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert len(_json(path)["episodes"]) == 3

@@ -19,6 +19,7 @@ import contextlib
 import fcntl
 from collections.abc import Iterator, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import gymnasium as gym
 
@@ -27,7 +28,10 @@ from sacr2.demos.loader import load_demos, mean_demo_length
 from sacr2.demos.reset import reset_to_demo
 from sacr2.episode import Episode
 
-__all__ = ["DemoFileError", "load_demos", "mean_demo_length", "obtain_demos", "reset_to_demo"]
+if TYPE_CHECKING:
+    from sacr2.planning.recorder import GenerationStats
+
+__all__ = ["DemoFileError", "load_demos", "mean_demo_length", "obtain_demos", "planned_demo_file", "reset_to_demo"]
 
 SOURCES = ("none", "planner", "file")
 
@@ -42,7 +46,7 @@ def obtain_demos(demo_cfg: Mapping, task_cfg: Mapping, *, env: gym.Env | None = 
       other parameters is refused instead of overwritten).
     - ``file``: any ManiSkill trajectory file of this task at demo.path (at most demo.count demos).
     """
-    from sacr2.demos.generate import cached_matches, generate_demos, resolve_path
+    from sacr2.demos.generate import resolve_path
 
     source = str(demo_cfg.get("source", "none"))
     if source not in SOURCES:
@@ -55,14 +59,31 @@ def obtain_demos(demo_cfg: Mapping, task_cfg: Mapping, *, env: gym.Env | None = 
             raise ValueError("demo.source=file needs demo.path=FILE.h5")
         return load_demos(resolve_path(demo_cfg, task_cfg), env=env, task=task_cfg,
                           limit=None if count is None else int(count))
-    path = resolve_path(demo_cfg, task_cfg)
-    with _exclusive(path):  # parallel runs of a sweep: one generates, the others wait and read it
-        if not cached_matches(path, demo_cfg, task_cfg):
-            if demo_cfg.get("path") and path.exists():
-                raise DemoFileError(path, "exists but was not generated with these task/demo parameters; "
-                                          "delete it or choose another demo.path")
-            generate_demos(demo_cfg, task_cfg, path, progress=progress)
+    path, _ = planned_demo_file(demo_cfg, task_cfg, progress=progress)
     return load_demos(path, env=env, task=task_cfg)
+
+
+def planned_demo_file(demo_cfg: Mapping, task_cfg: Mapping, *, force: bool = False,
+                      progress: bool = False) -> tuple[Path, GenerationStats | None]:
+    """The planner's demo file for these parameters, generated first if absent, made with other
+    parameters, or ``force``d: (its path, the new file's stats, or None where it was there already).
+
+    Runs of a sweep and ``python -m sacr2.demos`` beside them all come here and hold the file's
+    lock from the check to the last write: one generates, the others wait and read it. (A run
+    started beside the CLI, before the CLI took the lock, failed to open the CLI's half-written
+    file, and the CLI's next writes to it failed.) An explicit demo.path that holds
+    demos of other parameters is refused unless ``force``: nothing a user made is overwritten by
+    mistake."""
+    from sacr2.demos.generate import cached_matches, generate_demos, resolve_path
+
+    path = resolve_path(demo_cfg, task_cfg)
+    with _exclusive(path):
+        if not force and cached_matches(path, demo_cfg, task_cfg):
+            return path, None
+        if not force and demo_cfg.get("path") and path.exists():
+            raise DemoFileError(path, "exists but was not generated with these task/demo parameters; "
+                                      "delete it or choose another demo.path")
+        return path, generate_demos(demo_cfg, task_cfg, path, progress=progress)
 
 
 @contextlib.contextmanager

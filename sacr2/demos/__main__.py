@@ -19,21 +19,20 @@ def _progress(flag: object) -> bool:
 
 @hydra.main(config_path="../../conf", config_name="demos", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    from sacr2.demos.generate import cached_matches, generate_demos, resolve_path
+    from sacr2.demos import planned_demo_file
     from sacr2.demos.io import DemoFileError, read_meta
     from sacr2.envs import UnknownTaskError
 
     try:
         if cfg.demo.source != "planner":
             raise ValueError(f"python -m sacr2.demos generates planner demos; got demo={cfg.demo.source}")
-        path = resolve_path(cfg.demo, cfg.task)
-        if not cfg.force and cached_matches(path, cfg.demo, cfg.task):
+        path, made = planned_demo_file(cfg.demo, cfg.task, force=bool(cfg.force), progress=_progress(cfg.progress))
+        if made is None:
             stats = read_meta(path)["stats"]
             print(f"{path}: up to date ({stats['successes']} demos); force=true regenerates it")
         else:
-            s = generate_demos(cfg.demo, cfg.task, path, progress=_progress(cfg.progress)).summary()
-            print(f"wrote {s['successes']} demos to {path}")
-            stats = s
+            stats = made.summary()
+            print(f"wrote {stats['successes']} demos to {path}")
     except (ValueError, DemoFileError, UnknownTaskError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
