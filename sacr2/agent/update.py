@@ -62,10 +62,14 @@ def adam(params: list[Tensor], grads: list[Tensor], exp_avgs: list[Tensor], exp_
         if weight_decay:
             g = g + weight_decay * p
         t.add_(1)
+        # The bias corrections lr / (1 - beta1^t) and sqrt(1 - beta2^t), stacked so that inductor
+        # computes them once into a buffer: inlined, its C++ kernel redid both powers for every 8
+        # elements of the tensor (the same values, bit for bit, either way).
+        bias = torch.stack([lr / (1 - beta1 ** t), (1 - beta2 ** t).sqrt()])
         m.lerp_(g, 1 - beta1)
         v.mul_(beta2).addcmul_(g, g, value=1 - beta2)
-        denom = v.sqrt() / (1 - beta2 ** t).sqrt() + eps
-        p.sub_(lr / (1 - beta1 ** t) * m / denom)
+        denom = v.sqrt() / bias[1] + eps
+        p.sub_(bias[0] * m / denom)
 
 
 def _reduce(q: Tensor, how: str) -> Tensor:

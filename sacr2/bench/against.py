@@ -1,11 +1,12 @@
-"""``python -m sacr2.bench.against REF``: this checkout's SAC update against commit REF's, and RLPD's
-updates beside them, interleaved in one run.
+"""``python -m sacr2.bench.against REF``: this checkout's SAC and RLPD updates against commit REF's,
+interleaved in one run.
 
 Each row is a worker process (``sacr2.bench.worker``) started in a checkout, REF's in a temporary
 git worktree, this one's in place; the rows take their rounds in turn (A B C A B C ...), one thread
-each, so that other load on the machine hits them alike. Prints updates/s per row, new over old
-per setup, each RLPD update against its floor (its matrix products alone, ``updates.floor_runner``,
-in this process), and the time one run of each RLPD config would take here.
+each, so that other load on the machine hits them alike. Prints updates/s per row; new over old
+per setup, and whether the two end with the same parameters bit for bit (a change meant to be
+faster only must say yes); each RLPD update against its floor (its matrix products alone,
+``updates.floor_runner``, in this process); and the time one run of each RLPD config would take here.
 """
 from __future__ import annotations
 
@@ -81,11 +82,17 @@ def main(argv: list[str] | None = None) -> None:
             if args.rlpd:
                 torch.set_num_threads(1)  # the floors run here, one thread as each worker
                 for setup in RLPD_RUN_UPDATES:
+                    try:
+                        workers[f"{setup} compiled @{args.ref}"] = Worker(old, setup, True)
+                    except RuntimeError:
+                        pass  # a commit from before RLPD: its row is left out
                     workers[f"{setup} compiled (this)"] = Worker(ROOT, setup, True)
                     obs, act, batch, hidden, extra = SETUPS[setup]
                     floors[f"{setup} floor"] = floor_runner(Shape(obs, act, tuple(hidden), batch, extra["critics"],
                                                                   extra.get("target_subset")))
             res = interleaved({**workers, **floors}, args.updates, args.rounds, warmup=max(2, args.updates // 10))
+            # every row made the same updates on the same batches: equal digests, equal parameters
+            digests = {name: w.digest() for name, w in workers.items()}
         finally:
             for w in workers.values():
                 w.close()
@@ -98,11 +105,13 @@ def main(argv: list[str] | None = None) -> None:
         print(f"{name:44s} {res[name]['rate']:10.1f} {w.first_update_s:15.1f}")
     for name in floors:
         print(f"{name:44s} {res[name]['rate']:10.1f}")
-    print("\nthis checkout over REF, per setup (median over rounds of the in-round ratio):")
-    for setup in ("sac", "sacr2_star"):
-        for tag in ("eager", "compiled"):
-            new, ref = res[f"{setup} {tag} (this)"]["rounds"], res[f"{setup} {tag} @{args.ref}"]["rounds"]
-            print(f"  {setup} {tag}: {statistics.median(a / b for a, b in zip(new, ref)):.3f}")
+    print("\nthis checkout over REF, per setup (median over rounds of the in-round ratio), and whether both "
+          "rows end with the same parameters, bit for bit:")
+    for name in workers:
+        if name.endswith("(this)") and (ref_name := name.replace("(this)", f"@{args.ref}")) in workers:
+            new, ref = res[name]["rounds"], res[ref_name]["rounds"]
+            same = "same parameters" if digests[name] == digests[ref_name] else "parameters differ"
+            print(f"  {name.removesuffix(' (this)')}: {statistics.median(a / b for a, b in zip(new, ref)):.3f}, {same}")
     if args.rlpd:
         print("\nRLPD's updates over their floors (median over rounds of the in-round ratio):")
         for setup in RLPD_RUN_UPDATES:
