@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import signal
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import hydra
@@ -245,7 +246,7 @@ def _searchpath_override(paths: list[str]) -> list[str]:
     return [f"hydra.searchpath=[{quoted}]"] if paths else []
 
 
-def check_group_options(overrides: list[str], conf: Path = CONF, search: list[str] = ()) -> None:
+def check_group_options(overrides: list[str], conf: Path = CONF, search: Sequence[str] = ()) -> None:
     """Refuse an option of a config group (``variant=nope``, ``+experiment=nope``, each value of a
     sweep) that has no file, in one line naming it and the valid ones (Hydra would print its whole
     list of options and overrides). The options are Hydra's own: conf/'s, the launcher plugins',
@@ -275,7 +276,7 @@ def check_group_options(overrides: list[str], conf: Path = CONF, search: list[st
                     raise ConfigError(f"{group}={value} is not an option of {group}; valid: {', '.join(valid)} ({where})")
 
 
-def check_override_keys(overrides: list[str], conf: Path = CONF, search: list[str] = ()) -> None:
+def check_override_keys(overrides: list[str], conf: Path = CONF, search: Sequence[str] = ()) -> None:
     """Refuse a plain ``key=value`` whose key the composed config lacks (``algo.batchsize=3``) in one
     line naming the nearest valid key; Hydra's struct mode would refuse it in several. Composes the
     config of the overrides' group options once (with the ``search`` paths, as the job will), and

@@ -71,9 +71,8 @@ def planned_demo_file(demo_cfg: Mapping, task_cfg: Mapping, *, force: bool = Fal
     Runs of a sweep and ``python -m sacr2.demos`` beside them all come here and hold the file's
     lock from the check to the last write: one generates, the others wait and read it. (A run
     started beside the CLI, before the CLI took the lock, failed to open the CLI's half-written
-    file, and the CLI's next writes to it failed.) An explicit demo.path that holds
-    demos of other parameters is refused unless ``force``: nothing a user made is overwritten by
-    mistake."""
+    file, and the CLI's next writes to it failed.) An explicit demo.path that holds demos of
+    other parameters is refused unless ``force``: nothing a user made is overwritten by mistake."""
     from sacr2.demos.generate import cached_matches, generate_demos, resolve_path
 
     path = resolve_path(demo_cfg, task_cfg)
