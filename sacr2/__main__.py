@@ -246,42 +246,20 @@ def _searchpath_override(paths: list[str]) -> list[str]:
     return [f"hydra.searchpath=[{quoted}]"] if paths else []
 
 
-def check_group_options(overrides: list[str], conf: Path = CONF, search: Sequence[str] = ()) -> None:
-    """Refuse an option of a config group (``variant=nope``, ``+experiment=nope``, each value of a
-    sweep) that has no file, in one line naming it and the valid ones (Hydra would print its whole
-    list of options and overrides). The options are Hydra's own: conf/'s, the launcher plugins',
-    and those under the ``search`` paths (``search_paths``)."""
-    from hydra import initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
+def check_overrides(overrides: list[str], conf: Path = CONF, search: Sequence[str] = (),
+                    plain_keys: bool = True) -> None:
+    """Refuse a user's mistyped override in one line, before Hydra's job (which would print its
+    whole list of options, or a struct error over several lines). Starts Hydra's config loader
+    once, over conf/, the launcher plugins and the ``search`` paths (``search_paths``), as the job
+    will, and checks with it:
 
-    try:
-        parsed = OverridesParser.create().parse_overrides(overrides)
-    except HydraException:
-        return  # Hydra reports a malformed override itself
-    parsed = [o for o in parsed if not o.is_delete() and "@" not in o.key_or_group and "." not in o.key_or_group]
-    if not parsed:
-        return
-    with initialize_config_dir(str(conf), version_base="1.3", job_name="check"):
-        loader = GlobalHydra.instance().config_loader()
-        for o in parsed:
-            group = o.key_or_group
-            valid = loader.get_group_options(group, config_name="config", overrides=_searchpath_override(list(search)))
-            if not valid:
-                continue   # not a group: a plain key, which check_override_keys reads
-            for value in list(o.sweep_iterator()) if o.is_sweep_override() else [o.value()]:
-                if isinstance(value, str) and value not in valid:
-                    where = ", ".join([f"conf/{group}/", *(f"{p.removeprefix('file://')}/{group}/" for p in search)])
-                    raise ConfigError(f"{group}={value} is not an option of {group}; valid: {', '.join(valid)} ({where})")
-
-
-def check_override_keys(overrides: list[str], conf: Path = CONF, search: Sequence[str] = ()) -> None:
-    """Refuse a plain ``key=value`` whose key the composed config lacks (``algo.batchsize=3``) in one
-    line naming the nearest valid key; Hydra's struct mode would refuse it in several. Composes the
-    config of the overrides' group options once (with the ``search`` paths, as the job will), and
-    only when a plain key is overridden. A sweep of a group is checked on its first option, as
-    Hydra's first job would be."""
+    - each option of a config group (``variant=nope``, ``+experiment=nope``, each value of a
+      sweep) has a file; the error names the valid ones and the folders searched;
+    - with ``plain_keys``, each plain ``key=value`` names a key of the composed config
+      (``algo.batchsize=3``); the error names the nearest valid key. The config is composed once,
+      of the overrides' group options, and only when a plain key is overridden. A sweep of a
+      group is composed on its first option, as Hydra's first job would be.
+    """
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
     from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -291,22 +269,38 @@ def check_override_keys(overrides: list[str], conf: Path = CONF, search: Sequenc
         parsed = OverridesParser.create().parse_overrides(overrides)
     except HydraException:
         return  # Hydra reports a malformed override itself
+    if not parsed:
+        return
     search_override = _searchpath_override(list(search))
     with initialize_config_dir(str(conf), version_base="1.3", job_name="check"):
         loader = GlobalHydra.instance().config_loader()
+        options: dict[str, list[str]] = {}
         groups, keys = [], []
         for o in parsed:
+            group = o.key_or_group.split("@")[0]
+            if group not in options:
+                options[group] = loader.get_group_options(group, config_name="config", overrides=search_override)
+            if options[group] and not o.is_delete() and "@" not in o.key_or_group:
+                _check_option(group, o, options[group], search)   # hydra/launcher's too
             if o.is_hydra_override():
-                continue
-            if loader.get_group_options(o.key_or_group.split("@")[0], config_name="config", overrides=search_override):
+                continue   # composed by Hydra's job, not part of the config's keys
+            if options[group]:
                 groups.append(f"{o.get_key_element()}={next(iter(o.sweep_iterator()))}" if o.is_sweep_override()
                               else o.input_line)
             elif not (o.is_add() or o.is_force_add() or o.is_delete()):
                 keys.append(o.key_or_group)   # + and ++ keys: check_config, inside the job
-        if not keys:
+        if not (plain_keys and keys):
             return
         schema = set(config_keys(compose(config_name="config", overrides=search_override + groups)))
     check_plain_keys(keys, schema)
+
+
+def _check_option(group: str, override, valid: list[str], search: Sequence[str]) -> None:
+    values = list(override.sweep_iterator()) if override.is_sweep_override() else [override.value()]
+    for value in values:
+        if isinstance(value, str) and value not in valid:
+            where = ", ".join([f"conf/{group}/", *(f"{p.removeprefix('file://')}/{group}/" for p in search)])
+            raise ConfigError(f"{group}={value} is not an option of {group}; valid: {', '.join(valid)} ({where})")
 
 
 def main() -> None:
@@ -314,10 +308,10 @@ def main() -> None:
     overrides = [a for a in sys.argv[1:] if not a.startswith("-")]
     try:
         search = search_paths(sys.argv[1:])
-        check_group_options(overrides, search=search)
-        if not any(a.startswith(("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"))
-                   for a in sys.argv[1:]):   # another config than conf/config.yaml: Hydra's own check
-            check_override_keys(overrides, search=search)
+        # another config than conf/config.yaml: Hydra's own check of its keys
+        other_config = any(a.startswith(("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"))
+                           for a in sys.argv[1:])
+        check_overrides(overrides, search=search, plain_keys=not other_config)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)

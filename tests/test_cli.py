@@ -113,6 +113,7 @@ def test_recording_has_curves_and_a_rollout(smoke_run):
     (["algo.critics=2", "algo.target_subset=3"], "algo.target_subset=3 is invalid"),
     (["variant=nope"], "variant=nope is not an option of variant"),
     (["+experiment=nope"], "experiment=nope is not an option of experiment"),
+    (["hydra/launcher=nope"], "hydra/launcher=nope is not an option of hydra/launcher; valid: basic,"),
 ])
 def test_bad_config_is_one_clear_line(args, needle, tmp_path):
     proc = run_cli(*args, "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT, timeout=120)
