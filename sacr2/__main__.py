@@ -224,13 +224,14 @@ CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
 def search_paths(args: list[str]) -> list[str]:
-    """Where a user's own group files are, besides conf/: the entries of ``hydra.searchpath=[...]``
-    as typed, then the folder of ``--config-dir`` (Hydra's ``-cd``). The checks below look there
-    too, so they accept what Hydra's job will find."""
+    """Where a user's own group files are, besides conf/, in the order Hydra's job searches them
+    (``--info searchpath``): the folder of ``--config-dir`` (Hydra's ``-cd``), then the entries of
+    ``hydra.searchpath=[...]`` as typed. The checks below look there too, and in that order, so
+    they accept and compose what Hydra's job will find."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
 
-    paths: list[str] = []
+    paths = [f"file://{Path(a.split('=', 1)[1]).resolve()}" for a in args if a.startswith("--config-dir=")]
     typed = [a for a in args if a.lstrip("+").split("=", 1)[0] == "hydra.searchpath"]
     if typed:
         try:
@@ -238,7 +239,7 @@ def search_paths(args: list[str]) -> list[str]:
         except HydraException:
             value = None   # Hydra reports a malformed override itself
         paths += [str(v) for v in value] if isinstance(value, list) else []
-    return paths + [f"file://{Path(a.split('=', 1)[1]).resolve()}" for a in args if a.startswith("--config-dir=")]
+    return paths
 
 
 def _searchpath_override(paths: list[str]) -> list[str]:
@@ -308,9 +309,9 @@ def main() -> None:
     overrides = [a for a in sys.argv[1:] if not a.startswith("-")]
     try:
         search = search_paths(sys.argv[1:])
-        # another config than conf/config.yaml: Hydra's own check of its keys
-        other_config = any(a.startswith(("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"))
-                           for a in sys.argv[1:])
+        # another config than conf/config.yaml: Hydra's own check of its keys. (-cd only adds a
+        # folder after conf/, so conf/config.yaml stays the config.)
+        other_config = any(a.startswith(("--config-name", "-cn", "--config-path", "-cp")) for a in sys.argv[1:])
         check_overrides(overrides, search=search, plain_keys=not other_config)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

@@ -240,7 +240,8 @@ def test_keys_added_legitimately_pass(args, tmp_path):
 def test_a_users_own_group_file_outside_conf_is_an_option(tmp_path):
     """A group file in a user's own folder, found through Hydra's search path (hydra.searchpath or
     -cd), was refused as "not an option": the check listed conf/ only. So were Hydra's own
-    launchers (hydra/launcher=basic). The key check composes with the user's file too."""
+    launchers (hydra/launcher=basic). The key check composes with the user's file too, -cd's
+    included (Hydra searches that folder after conf/, so conf/config.yaml is still the config)."""
     folder = tmp_path / "my_conf"
     (folder / "demo").mkdir(parents=True)
     (folder / "demo" / "mine.yaml").write_text(
@@ -256,9 +257,10 @@ def test_a_users_own_group_file_outside_conf_is_an_option(tmp_path):
     assert proc.returncode == 2 and proc.stderr.strip().splitlines() == [
         f"error: demo=nope is not an option of demo; valid: file, mine, none, planner, planner_fast "
         f"(conf/demo/, {folder}/demo/)"], proc.stderr
-    proc = run_cli(searchpath, "demo=mine", "demo.cont=3", "--cfg", "job", cwd=tmp_path, timeout=120)
-    assert proc.returncode == 2 and proc.stderr.strip().splitlines() == [
-        "error: demo.cont is not a key of the config; the nearest valid key is demo.count"], proc.stderr
+    for how in ([searchpath], ["-cd", str(folder)]):
+        proc = run_cli(*how, "demo=mine", "demo.cont=3", "--cfg", "job", cwd=tmp_path, timeout=120)
+        assert proc.returncode == 2 and proc.stderr.strip().splitlines() == [
+            "error: demo.cont is not a key of the config; the nearest valid key is demo.count"], proc.stderr
 
     proc = run_cli("hydra/launcher=basic", "--cfg", "hydra", cwd=tmp_path, timeout=120)
     assert proc.returncode == 0, proc.stderr
