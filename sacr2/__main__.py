@@ -17,6 +17,7 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.types import Override
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2 import numerics
@@ -296,7 +297,7 @@ def check_overrides(overrides: list[str], conf: Path = CONF, search: Sequence[st
     check_plain_keys(keys, schema)
 
 
-def _check_option(group: str, override, valid: list[str], search: Sequence[str]) -> None:
+def _check_option(group: str, override: Override, valid: list[str], search: Sequence[str]) -> None:
     values = list(override.sweep_iterator()) if override.is_sweep_override() else [override.value()]
     for value in values:
         if isinstance(value, str) and value not in valid:
