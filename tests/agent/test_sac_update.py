@@ -1,5 +1,6 @@
 """One SAC update against an independent re-computation of its targets and losses."""
 import copy
+import math
 
 import pytest
 import torch
@@ -78,3 +79,20 @@ def test_bc_loss_and_actor_term_reported():
     result = agent.update(batch)
     assert float(result.metrics["loss/bc"]) == pytest.approx(float(expected), rel=1e-5)
     assert result.actor_term.shape == (8,) and (result.actor_term >= 0).all() and result.actor_term.sum() > 0
+
+
+def test_temperature_falls_by_its_learning_rate_per_update_while_entropy_is_above_target():
+    """Why RLPD's wall-time config stalls on a reward of 1 (docs/learners.md, "Why RLPD starts late"):
+    while the policy's entropy is above its target, dJ(alpha)/dlog alpha = -(H - H_target) keeps one
+    sign, and Adam's step on a gradient of one sign is about its learning rate. So alpha falls as
+    alpha_0 e^(-lr n): from 1.0 at RLPD's 3e-4, to 0.02 in ln(50) / 3e-4 = 13,000 updates. Started
+    at 0.1, where a J(alpha) on alpha itself would move alpha by lr a step, to 0.04 in 200 steps."""
+    torch.manual_seed(0)
+    lr, alpha_0, n = 3e-4, 0.1, 200
+    agent = SACAgent(3, 2, SACConfig(actor_hidden=[16, 16], critic_hidden=[16, 16], init_alpha=alpha_0, lr_alpha=lr,
+                                     target_entropy_per_dim=-0.5, entropy_backup=False, actor_q="mean"))
+    for i in range(n):
+        result = agent.update(_batch(n=16, seed=i))
+        assert float(result.metrics["policy/entropy"]) > agent.target_entropy   # the premise, every update
+    # the gradient's size varies from update to update, so Adam's steps are lr within a few percent
+    assert agent.log_alpha.item() - math.log(alpha_0) == pytest.approx(-lr * n, rel=0.02)
