@@ -1,0 +1,5 @@
+- variant=rlpd_walltime
+- seed=3
+- +experiment=rlpd
+- algo.compile=True
+- logger.rollout_every=2000
