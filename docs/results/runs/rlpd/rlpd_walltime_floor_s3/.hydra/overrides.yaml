@@ -1,0 +1,5 @@
+- variant=rlpd_walltime_floor
+- seed=3
+- +experiment=rlpd
+- algo.compile=True
+- logger.rollout_every=2000
