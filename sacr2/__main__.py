@@ -14,10 +14,10 @@ import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
-from hydra.core.override_parser.types import Override
 from omegaconf import DictConfig, OmegaConf
 
 from sacr2 import numerics
@@ -25,6 +25,9 @@ from sacr2.config import ConfigError, check_plain_keys, config_keys, validate
 from sacr2.config_upgrade import upgrade
 from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
     restore_hydra
+
+if TYPE_CHECKING:   # the checks import Hydra's parser only when they run
+    from hydra.core.override_parser.types import Override
 
 log = logging.getLogger("sacr2")
 install_hydra_backup()  # so that a refused job can put the folder's .hydra/ back as it was
