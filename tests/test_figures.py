@@ -329,7 +329,7 @@ def test_pick_figure_draws_the_pick_studys_variants_only(tmp_path):
     assert "pick" not in paper.PAPER_FIGURES  # --paper draws the paper's own figures, on the reach
 
 
-def test_rlpd_figure_draws_each_tasks_four_learners_only(tmp_path):
+def test_rlpd_figure_draws_each_tasks_five_learners_only(tmp_path):
     runs = {
         "star": ["variant=sac_demo_star"], "star_floor": ["variant=sac_demo_star_floor"],
         "rlpd": ["variant=rlpd_walltime"], "rlpd_floor": ["variant=rlpd_walltime_floor"],
@@ -337,11 +337,15 @@ def test_rlpd_figure_draws_each_tasks_four_learners_only(tmp_path):
         "star_floor_pick": ["variant=sac_demo_star_floor", "task=pick"],
         "rlpd_pick": ["variant=rlpd_walltime", "task=pick"],
         "rlpd_floor_pick": ["variant=rlpd_walltime_floor", "task=pick"],
+        "rlpd_cold": ["variant=rlpd_walltime", "algo.init_alpha=0.01"],
+        "rlpd_cold_pick": ["variant=rlpd_walltime", "algo.init_alpha=0.01", "task=pick"],
         # not the study's: the floor without the entropy term in the target (docs/learners.md's
         # test), RLPD with ManiSkill's 10 critics, and the sample-efficient preset
         "floor_no_backup_pick": ["variant=sac_demo_star_floor", "algo.entropy_backup=false", "task=pick"],
         "rlpd_10": ["variant=rlpd_walltime", "algo.critics=10", "task=pick"],
         "rlpd_se": ["algo=rlpd", "task=pick"],
+        "rlpd_warm_pick": ["variant=rlpd_walltime", "algo.init_alpha=0.1", "task=pick"],
+        "rlpd_floor_cold_pick": ["variant=rlpd_walltime_floor", "algo.init_alpha=0.01", "task=pick"],
     }
     for name, ov in runs.items():
         write_run(tmp_path / name, ov + ["seed=0"], A, length=50)
@@ -353,7 +357,8 @@ def test_rlpd_figure_draws_each_tasks_four_learners_only(tmp_path):
         assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
             f"SAC+Demo*, {where}": f"star{suffix}", f"SAC+Demo*, value floor, {where}": f"star_floor{suffix}",
             f"RLPD (wall-time), {where}": f"rlpd{suffix}",
-            f"RLPD (wall-time), value floor, {where}": f"rlpd_floor{suffix}"}
+            f"RLPD (wall-time), value floor, {where}": f"rlpd_floor{suffix}",
+            f"RLPD (wall-time), alpha from 0.01, {where}": f"rlpd_cold{suffix}"}
 
 
 def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):

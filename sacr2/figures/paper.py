@@ -157,14 +157,18 @@ def _sacr2_star(name: str, bonus: float | str, relabel: bool = True) -> Member:
 
 def _learner_panels(task: dict, where: str) -> list[Panel]:
     """Which learner to use with demos, on one task: SAC+Demo* (the reference), its value floor, and
-    RLPD's wall-time config without and with the floor (+experiment=rlpd, pick_rlpd). Success against
-    env steps, the length of the successes, and success against gradient updates."""
+    RLPD's wall-time config without and with the floor (+experiment=rlpd, pick_rlpd), and without
+    the floor with its temperature starting at 0.01 instead of ManiSkill's 1.0 (docs/learners.md, why
+    RLPD starts late). Success against env steps, the length of the successes, and success against
+    gradient updates."""
     star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **task}
-    rlpd = {**RLPD_WALLTIME, **task}
+    rlpd = {**RLPD_WALLTIME, **task, "algo.init_alpha": 1.0}
     members = (Member(f"SAC+Demo*, {where}", {**star, "algo.value_floor": False}),
                Member(f"SAC+Demo*, value floor, {where}", {**star, "algo.value_floor": True}),
                Member(f"RLPD (wall-time), {where}", {**rlpd, "algo.value_floor": False}),
-               Member(f"RLPD (wall-time), value floor, {where}", {**rlpd, "algo.value_floor": True}))
+               Member(f"RLPD (wall-time), value floor, {where}", {**rlpd, "algo.value_floor": True}),
+               Member(f"RLPD (wall-time), alpha from 0.01, {where}",
+                      {**rlpd, "algo.value_floor": False, "algo.init_alpha": 0.01}))
     return [Panel(f"Success, {where}", members, reference=members[0].name),
             Panel(f"Success length, {where}", members, "length"),
             Panel(f"Success against updates, {where}", members, "updates")]
