@@ -23,8 +23,8 @@ from omegaconf import DictConfig, OmegaConf
 from sacr2 import numerics
 from sacr2.config import ConfigError, check_plain_keys, config_keys, validate
 from sacr2.config_upgrade import upgrade
-from sacr2.log.run_folder import RunFolderError, config_differences, describe, hold_run_folder, install_hydra_backup, \
-    restore_hydra
+from sacr2.log.run_folder import LOG_FORMAT, RunFolderError, config_differences, describe, hold_run_folder, \
+    install_hydra_backup, logging_to_run_log, restore_hydra
 
 if TYPE_CHECKING:   # the checks import Hydra's parser only when they run
     from hydra.core.override_parser.types import Override
@@ -96,7 +96,7 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
     cfg = resume_config(saved, list(overrides), run_dir)
     validate(cfg)
     numerics.apply(cfg.numerics)
-    with hold_run_folder(path):
+    with hold_run_folder(path), logging_to_run_log(path):
         checkpoint = load_checkpoint(path / CHECKPOINT)
         if cfg.budget.updates != saved.budget.updates:  # the folder's config says what its data is
             extended = saved.copy()
@@ -322,7 +322,7 @@ def main() -> None:
         sys.exit(2)
     resume = [a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("resume=")]
     if resume and resume[0] not in ("", "null"):
-        logging.basicConfig(level=logging.INFO, format="[%(asctime)s][%(name)s][%(levelname)s] - %(message)s")
+        logging.basicConfig(level=logging.INFO, format=LOG_FORMAT)
         try:
             resume_run(resume[0], [a for a in sys.argv[1:] if not a.startswith(("resume=", "-"))])
         except _user_errors() as err:

@@ -140,6 +140,10 @@ def test_extended_run_equals_a_run_started_with_the_larger_budget(base, tmp_path
     assert (run / "metrics.csv").read_bytes() == rows
     assert rows.count(b"\n") > (base / "metrics.csv").read_bytes().count(b"\n")
     assert "updates: 400" in (run / ".hydra" / "config.yaml").read_text()
+    # the continuation's lines follow the first part's in the run's own log (its wall time's source)
+    log = (run / "train.log").read_text()
+    assert log.startswith((base / "train.log").read_text()) and "done: 200 updates" in log
+    assert "extending the run from 200 to 400 updates" in log and "done: 400 updates" in log
     again = run_cli(f"resume={run}", cwd=ROOT)
     assert again.returncode == 0 and "the run is already finished" in again.stdout + again.stderr
 

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import yaml
 
-LOG = "train.log"
+from sacr2.log.run_folder import RUN_LOG
+
+LOG = RUN_LOG
 RECORD = "wall_time.yaml"
 STAMP = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3})\]")
 

@@ -28,6 +28,10 @@ from sacr2.config_upgrade import flatten, upgrade_flat
 log = logging.getLogger("sacr2")
 
 LOCK = "run.lock"
+# Hydra's job log in a run folder, <hydra.job.name>.log (conf/config.yaml names the job "train"),
+# and the format of Hydra's default job logging, which resume= writes it in too.
+RUN_LOG = "train.log"
+LOG_FORMAT = "[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"
 
 # Config keys (dotted, or a prefix ending in ".") that cannot change a run's metrics.csv: where it
 # was launched from, what was logged and how often, the checkpoint cadence, and the preset's name
@@ -171,3 +175,18 @@ def restore_hydra(run_dir: Path) -> None:
         except OSError:
             pass
 
+
+@contextmanager
+def logging_to_run_log(run_dir: Path) -> Iterator[None]:
+    """Append log records to the folder's :data:`RUN_LOG` meanwhile, as Hydra's job logging does
+    for a job: ``resume=`` runs outside Hydra's job, and a continuation's lines belong with the
+    run's first part (its wall time is read from them, ``sacr2.figures.wall_time``)."""
+    handler = logging.FileHandler(Path(run_dir) / RUN_LOG, mode="a")
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    root = logging.getLogger()
+    root.addHandler(handler)
+    try:
+        yield
+    finally:
+        root.removeHandler(handler)
+        handler.close()
