@@ -1,2 +1,2 @@
-seconds: 1770
+seconds: 4181
 how: sum of the gaps between train.log's lines, each cut to three progress periods
