@@ -2,6 +2,6 @@
 - seed=1
 - +experiment=pick_rlpd
 - algo.init_alpha=0.01
-- budget.updates=60000
+- budget.updates=128000
 - algo.compile=True
 - logger.rollout_every=2000
