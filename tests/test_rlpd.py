@@ -51,11 +51,13 @@ def test_presets_carry_the_published_values(overrides, published):
     assert len(agent.critic.params()) == 4 * 3 + 2 and agent.critic.ensemble == p["num_qs"]
 
 
-def test_floor_variant_is_the_walltime_config_with_the_value_floor_and_nothing_else():
-    wt, floor = _compose("variant=rlpd_walltime"), _compose("variant=rlpd_walltime_floor")
-    assert floor.algo.value_floor and not wt.algo.value_floor
-    floor.algo.value_floor = False
-    assert floor == wt
+@pytest.mark.parametrize("variant,key,value", [("rlpd_walltime_floor", "value_floor", True),
+                                               ("rlpd_walltime_low_alpha", "init_alpha", 0.01)])
+def test_walltime_variants_change_the_walltime_config_in_one_value(variant, key, value):
+    wt, changed = _compose("variant=rlpd_walltime"), _compose(f"variant={variant}")
+    assert changed.algo[key] == value and wt.algo[key] != value
+    changed.algo[key] = wt.algo[key]
+    assert changed == wt
 
 
 @pytest.mark.parametrize("experiment,task", [("pick_rlpd", "PickCube-v1"), ("rlpd", "ReachTarget-v1")])
