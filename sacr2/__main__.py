@@ -102,8 +102,18 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
             extended = saved.copy()
             extended.budget.updates = cfg.budget.updates
             OmegaConf.save(extended, config)
+            _extend_overrides(path / ".hydra" / "overrides.yaml", int(cfg.budget.updates))
             log.info("%s: extending the run from %d to %d updates", run_dir, saved.budget.updates, cfg.budget.updates)
         train(cfg, path, checkpoint)
+
+
+def _extend_overrides(path: Path, updates: int) -> None:
+    """Rewrite the folder's ``budget.updates`` override to the extended budget, so that its overrides
+    still compose its config.yaml (the figures label runs by them)."""
+    if not path.is_file():
+        return
+    kept = [o for o in OmegaConf.load(path) if str(o).split("=", 1)[0].lstrip("+~") != "budget.updates"]
+    OmegaConf.save(OmegaConf.create([*kept, f"budget.updates={updates}"]), path)
 
 
 def _extends(budget: tuple) -> bool:

@@ -140,6 +140,8 @@ def test_extended_run_equals_a_run_started_with_the_larger_budget(base, tmp_path
     assert (run / "metrics.csv").read_bytes() == rows
     assert rows.count(b"\n") > (base / "metrics.csv").read_bytes().count(b"\n")
     assert "updates: 400" in (run / ".hydra" / "config.yaml").read_text()
+    overrides = (run / ".hydra" / "overrides.yaml").read_text()
+    assert "budget.updates=400" in overrides and "budget.updates=200" not in overrides
     # the continuation's lines follow the first part's in the run's own log (its wall time's source)
     log = (run / "train.log").read_text()
     assert log.startswith((base / "train.log").read_text()) and "done: 200 updates" in log
