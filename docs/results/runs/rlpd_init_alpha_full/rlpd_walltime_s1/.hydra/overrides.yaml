@@ -1,0 +1,7 @@
+- variant=rlpd_walltime
+- seed=1
+- +experiment=rlpd
+- algo.init_alpha=0.01
+- budget.updates=128000
+- algo.compile=True
+- logger.rollout_every=2000
