@@ -21,9 +21,9 @@ from pathlib import Path
 from typing import Sequence
 
 from sacr2.log.provenance import PROVENANCE
+from sacr2.log.run_folder import RUN_LOG
 
 from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
-from .wall_time import LOG
 from .wall_time import RECORD as WALL_TIME
 from .wall_time import record_text as wall_time_text
 
@@ -67,7 +67,7 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         scalars = scalars_text(run.path)
         if scalars is not None:
             _write_xz(folder / SCALARS, scalars)
-        if (run.path / LOG).is_file() and run.wall_s is not None:  # a record's own was copied above
+        if (run.path / RUN_LOG).is_file() and run.wall_s is not None:  # a record's own was copied above
             (folder / WALL_TIME).write_text(wall_time_text(run.wall_s))
         written.append(folder)
     return written

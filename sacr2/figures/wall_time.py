@@ -20,7 +20,6 @@ import yaml
 
 from sacr2.log.run_folder import RUN_LOG
 
-LOG = RUN_LOG
 RECORD = "wall_time.yaml"
 STAMP = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3})\]")
 
@@ -44,12 +43,12 @@ def run_seconds(run_dir: Path, period_s: float = 60.0) -> float | None:
     record = run_dir / RECORD
     if record.is_file():
         return float(yaml.safe_load(record.read_text())["seconds"])
-    log = run_dir / LOG
+    log = run_dir / RUN_LOG
     return log_seconds(log, period_s) if log.is_file() else None
 
 
 def record_text(seconds: float) -> str:
     """``wall_time.yaml``'s text (rounded to the second: the same log gives the same bytes)."""
     return yaml.safe_dump({"seconds": int(round(seconds)),
-                           "how": f"sum of the gaps between {LOG}'s lines, each cut to three progress periods"},
+                           "how": f"sum of the gaps between {RUN_LOG}'s lines, each cut to three progress periods"},
                           sort_keys=False)
