@@ -162,3 +162,27 @@ def test_floor_does_the_updates_matrix_products_and_no_more(target, flops):
     with FlopCounterMode(display=False) as counter:
         run(1)
     assert counter.get_total_flops() == flops
+
+
+# -- python -m sacr2.bench.against: its worker processes ------------------------------------------
+def test_against_workers_tell_equal_updates_from_unequal_ones():
+    """Two workers of one setup in one checkout make the same updates on the same batches, so their
+    digests agree; one update more on one side and they differ. This is how ``bench.against`` says
+    "same parameters" of a change meant to be faster only. A worker that cannot build its setup (a
+    commit from before it) refuses to start, which drops that row."""
+    from sacr2.bench.against import Worker
+
+    a, b = Worker(ROOT, "sac", False), Worker(ROOT, "sac", False)
+    try:
+        a(3)
+        b(3)
+        assert a.digest() == b.digest()
+        b(1)
+        assert a.digest() != b.digest()
+        a(1)
+        assert a.digest() == b.digest()
+    finally:
+        a.close()
+        b.close()
+    with pytest.raises(RuntimeError, match="did not start"):
+        Worker(ROOT, "no_such_setup", False)
