@@ -1,0 +1,6 @@
+- variant=rlpd_walltime
+- seed=3
+- +experiment=rlpd
+- algo.init_alpha=0.01
+- algo.compile=True
+- logger.rollout_every=2000
