@@ -86,3 +86,29 @@ def test_updates_due_pays_u_updates_per_k_env_steps(k, u, n):
         assert due[:4] == [0, 1, 0, 1]  # the paper: one update per two env steps
     if (k, u, n) == (32, 16, 8):
         assert due[:8] == [0, 0, 0, 16, 0, 0, 0, 16]  # wall-time: 4 steps of 8 envs, then 16 updates
+
+
+@pytest.mark.parametrize("experiment,where", [("rlpd", "reach"), ("pick_rlpd", "pick")])
+def test_rlpd_experiments_run_the_rlpd_learners_that_the_figure_draws(experiment, where):
+    """Each variant the experiment sweeps is drawn by exactly one of ``--figure rlpd``'s RLPD members
+    on its task, and every RLPD member has a variant: so ``dvc repro`` (params.yaml's experiments)
+    draws the committed figure's learners, the temperature's cure among them."""
+    from omegaconf import OmegaConf
+
+    from sacr2.config_upgrade import flatten, upgrade_flat
+    from sacr2.figures.paper import FIGURES
+    from sacr2.figures.runs import matches
+
+    panel = next(p for p in FIGURES["rlpd"].panels if p.title == f"Success, {where}")
+    rlpd_members = [m for m in panel.members if m.name.startswith("RLPD")]
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        sweep = compose("config", overrides=[f"+experiment={experiment}"], return_hydra_config=True)
+        drawn = {}
+        for variant in sweep.hydra.sweeper.params.variant.split(","):
+            cfg = compose("config", overrides=[f"+experiment={experiment}", f"variant={variant}"])
+            flat = upgrade_flat(flatten(OmegaConf.to_container(cfg, resolve=True)))
+            hits = [m.name for m in rlpd_members if matches(flat, m.match)]
+            assert len(hits) == 1, (variant, hits)
+            drawn[hits[0]] = variant
+    assert set(drawn) == {m.name for m in rlpd_members} and len(rlpd_members) == 3
+    assert drawn[f"RLPD (wall-time), alpha from 0.01, {where}"] == "rlpd_walltime_low_alpha"

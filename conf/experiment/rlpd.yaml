@@ -1,6 +1,7 @@
 # @package _global_
-# Which learner to use with demos, on the paper's reach: RLPD's wall-time config and the same with
-# the value floor, beside sota's SAC+Demo* and value_floor's SAC+Demo* with the floor, at the
+# Which learner to use with demos, on the paper's reach: RLPD's wall-time config, the same with
+# the value floor, and with its temperature starting at 0.01 (variant=rlpd_walltime_low_alpha;
+# docs/learners.md), beside sota's SAC+Demo* and value_floor's SAC+Demo* with the floor, at the
 # paper's env-step budget (1000 random + 130000 updates x 2 = 261k env steps): 5000 random steps,
 # then 128000 updates at 0.5 per env step. python -m sacr2 +experiment=rlpd -m
 defaults:
@@ -9,7 +10,7 @@ defaults:
 hydra:
   sweeper:
     params:
-      variant: rlpd_walltime,rlpd_walltime_floor
+      variant: rlpd_walltime,rlpd_walltime_floor,rlpd_walltime_low_alpha
       seed: 0,1,2,3
   sweep:
     dir: multirun/rlpd
