@@ -134,6 +134,9 @@ class Trainer:
         self.stop_requested = False  # set by a signal handler: stop after this loop iteration
         if resume:
             self.load_state_dict(checkpoint)
+            # said in train.log, so that a run's log tells a continuation from an uninterrupted run
+            log.info("resumed from the checkpoint at %d updates, %d env steps (%d episodes)",
+                     self.count.updates, self.count.env_steps, self.count.episodes)
         # On resume, rows after the checkpoint are dropped: the continuation writes them again.
         self.metrics = MetricsCSV(self.run_dir / "metrics.csv", keep_rows=self.count.episodes if resume else None)
         self.rec = Recording(self.run_dir / "run.rrd", self.run_dir.name, spawn=cfg.logger.spawn, append=resume)

@@ -64,6 +64,10 @@ def test_killed_and_resumed_run_matches(reference, tmp_path, sig):
     entries = read_provenance(run)
     assert [e["start_update"] for e in entries] == [0, state["counters"]["online_updates"]]
     assert entries[1]["commit"] == source_version()["commit"]
+    # and the run's log says where the continuation began
+    c = state["counters"]
+    assert (f"resumed from the checkpoint at {c['updates']} updates, {c['env_steps']} env steps "
+            f"({c['episodes']} episodes)") in (run / "train.log").read_text()
 
 
 def test_resume_of_a_folder_without_run_is_one_line(tmp_path):
