@@ -1,0 +1,7 @@
+- variant=sac_demo_star_floor
+- seed=3
+- +experiment=pick_floor
+- algo.entropy_backup=False
+- algo.value_ceiling=100.0
+- algo.compile=True
+- logger.rollout_every=2000
