@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from sacr2.log.provenance import read_provenance, source_version
+from sacr2.log.run_folder import RUN_LOG
 from test_cli import ROOT, run_cli
 
 ARGS = ["algo=sacr2_star", "budget=smoke", "budget.updates=700", "logger.rollout_every=0",
@@ -67,7 +68,7 @@ def test_killed_and_resumed_run_matches(reference, tmp_path, sig):
     # and the run's log says where the continuation began
     c = state["counters"]
     assert (f"resumed from the checkpoint at {c['updates']} updates, {c['env_steps']} env steps "
-            f"({c['episodes']} episodes)") in (run / "train.log").read_text()
+            f"({c['episodes']} episodes)") in (run / RUN_LOG).read_text()
 
 
 def test_resume_of_a_folder_without_run_is_one_line(tmp_path):
