@@ -21,6 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sacr2.agent import SACAgent, SACConfig
 from sacr2.agent.compile_choice import choose_compile
+from sacr2.allocator import keep_freed_memory
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import DemoFileError, obtain_demos
 from sacr2.envs import make_env, obs_act_dims
@@ -92,6 +93,8 @@ class Trainer:
         # denormal range, where x86 arithmetic is ~100x slower: without this a paper run's updates
         # slow down ~4x after the first thousands. Values under 1e-38 become zero (they are noise).
         torch.set_flush_denormal(bool(cfg.flush_denormal))
+        # Each update's activations are allocated anew: kept by malloc, they cost no page faults.
+        keep_freed_memory()
         self.device = torch.device(cfg.device)
         self.generator = seed_everything(cfg.seed)
         algo = cfg.algo

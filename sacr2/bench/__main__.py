@@ -26,6 +26,7 @@ def _threads(spec) -> list[int]:
 
 
 def run(bench, compose) -> dict:
+    from sacr2.allocator import keep_freed_memory
     from sacr2.bench.env import demo_rate, env_rates
     from sacr2.bench.report import paper_run
     from sacr2.bench.timing import Replicas, interleaved, load_average, machine, paired_costs
@@ -46,6 +47,7 @@ def run(bench, compose) -> dict:
     }}
     start = time.perf_counter()
     torch.set_flush_denormal(True)  # as sacr2.train.Trainer does, for every implementation alike
+    keep_freed_memory()  # likewise
     paper_cfg = compose(list(bench.paper_run))
     pretrain = int(round(paper_cfg.algo.pretrain_updates * paper_cfg.budget.warmup_scale))
     total_updates = int(paper_cfg.budget.updates) + pretrain

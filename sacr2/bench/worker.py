@@ -59,6 +59,12 @@ def main() -> None:
     setup, compile_ = sys.argv[1], sys.argv[2] == "1"
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
+    try:  # as sacr2.train.Trainer does, in a checkout that has it
+        from sacr2.allocator import keep_freed_memory
+    except ImportError:
+        pass
+    else:
+        keep_freed_memory()
     agent, pool = build(setup, compile_)
     start = time.perf_counter()
     agent.update(pool[0])

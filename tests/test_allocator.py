@@ -1,0 +1,48 @@
+"""sacr2.allocator.keep_freed_memory: buffers freed and allocated again, as an update's activations
+are, come back without page faults. Each case runs in a fresh process, as malloc's settings are the
+process's own."""
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.skipif(platform.system() != "Linux" or platform.libc_ver()[0] != "glibc",
+                                reason="mallopt is glibc's")
+
+TENSORS, ROUNDS = 8, 10
+PAGES = 10 * 256 * 256 * 4 // 4096  # one [10, 256, 256] float tensor: an RLPD critic layer's activations
+
+# Eight such buffers live together, then all freed: the pattern of one update's activations.
+SCRIPT = f"""
+import resource, sys, torch
+from sacr2.allocator import keep_freed_memory
+if sys.argv[1] == "keep":
+    assert keep_freed_memory()
+
+def one_round():
+    xs = [torch.empty(10, 256, 256) for _ in range({TENSORS})]
+    for x in xs:
+        x.fill_(1.0)  # touch every page
+
+for _ in range(3):  # the heap settles in a couple of rounds
+    one_round()
+before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+for _ in range({ROUNDS}):
+    one_round()
+print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+"""
+
+
+def page_faults(mode: str) -> int:
+    out = subprocess.run([sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, check=True)
+    return int(out.stdout.strip())
+
+
+def test_freed_buffers_are_reused_without_page_faults() -> None:
+    touched = TENSORS * ROUNDS * PAGES
+    # glibc's defaults hand the freed buffers back to the kernel, so every round faults them in again
+    assert page_faults("default") >= touched // 2
+    assert page_faults("keep") < touched // 100
