@@ -16,9 +16,13 @@ TENSORS, ROUNDS = 8, 10
 PAGES = 10 * 256 * 256 * 4 // 4096  # one [10, 256, 256] float tensor: an RLPD critic layer's activations
 
 # Eight such buffers live together, then all freed: the pattern of one update's activations.
+# glibc's threshold starts at 128 KiB and slides up as blocks are freed; where it settles depends on
+# the process's history (in some processes an update faulted every round, in others not), so both
+# cases pin it at its starting value first: the control shows that the count sees the faults.
 SCRIPT = f"""
-import resource, sys, torch
-from sacr2.allocator import keep_freed_memory
+import ctypes, resource, sys, torch
+from sacr2.allocator import M_MMAP_THRESHOLD, keep_freed_memory
+assert ctypes.CDLL(None).mallopt(M_MMAP_THRESHOLD, 128 * 1024)
 if sys.argv[1] == "keep":
     assert keep_freed_memory()
 
@@ -43,6 +47,6 @@ def page_faults(mode: str) -> int:
 
 def test_freed_buffers_are_reused_without_page_faults() -> None:
     touched = TENSORS * ROUNDS * PAGES
-    # glibc's defaults hand the freed buffers back to the kernel, so every round faults them in again
-    assert page_faults("default") >= touched // 2
+    # blocks served by their own mmap go back to the kernel when freed: each round faults them in again
+    assert page_faults("mmap") >= touched // 2
     assert page_faults("keep") < touched // 100
