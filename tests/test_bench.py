@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
@@ -186,3 +187,47 @@ def test_against_workers_tell_equal_updates_from_unequal_ones():
         b.close()
     with pytest.raises(RuntimeError, match="did not start"):
         Worker(ROOT, "no_such_setup", False)
+
+
+# -- sacr2.bench.jax_update: the JAX reference times the same update ------------------------------
+def test_jax_reference_makes_this_projects_rlpd_update():
+    """From the same parameters, batches and noise, two RLPD updates in JAX (LayerNorm critics, the
+    target's min over 2 of 4 critics, the actor on their mean, no entropy backup, Adam) land where
+    ``SACAgent.update`` does: the speed row compares the same arithmetic. An update of another kind
+    (here: the entropy term in the backup) lands elsewhere."""
+    pytest.importorskip("jax")
+    import jax.numpy as jnp
+
+    from sacr2.agent import SACAgent, SACConfig
+    from sacr2.bench import jax_update as J
+    from sacr2.bench.worker import batches
+
+    obs, act, n = 6, 2, 32
+    cfg = SACConfig(actor_hidden=[16, 16], critic_hidden=[16, 16], critics=4, target_subset=2, layer_norm=True,
+                    actor_q="mean", entropy_backup=False, gamma=0.9, init_alpha=0.5)
+
+    def both(cfg: SACConfig):
+        torch.manual_seed(0)
+        agent = SACAgent(obs, act, cfg)
+        start = [p.detach().clone() for p in agent.parameters()]
+        state = J.initial_state([p.detach().numpy().copy() for p in agent.critic.params()],
+                                [p.detach().numpy().copy() for p in agent.actor.params()], float(agent.log_alpha.detach()))
+        update = J.make_update(0.9, cfg.tau, cfg.lr_critic, agent.target_entropy)
+        for seed, batch in enumerate(batches(obs, act, n, count=2)):
+            torch.manual_seed(seed)  # the draws SACAgent.update makes: the noise, then the target's critics
+            eps, subset = torch.randn(2 * n, act), torch.randperm(cfg.critics)[:2]
+            torch.manual_seed(seed)
+            agent.update(batch)
+            state = update(state, {k: jnp.asarray(v.numpy()) for k, v in batch.items() if v.dtype == torch.float32},
+                           jnp.asarray(eps.numpy()), jnp.asarray(subset.numpy()))
+        cp, tp, ap, la = state[:4]
+        ours = [*agent.critic.params(), *agent.critic_target.params(), *agent.actor.params(), agent.log_alpha]
+        return start, [p.detach().numpy() for p in ours], [np.asarray(x) for x in [*cp, *tp, *ap, la]], agent
+
+    start, ours, theirs, agent = both(cfg)
+    moved = max(float((p.detach() - s).abs().max()) for p, s in zip(agent.parameters(), start))
+    assert moved > 1e-4  # two Adam steps of lr 3e-4
+    for a, b in zip(ours, theirs):
+        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
+    _, ours, theirs, _ = both(SACConfig(**{**vars(cfg), "entropy_backup": True}))
+    assert max(float(np.abs(a - b).max()) for a, b in zip(ours, theirs)) > 1e-5

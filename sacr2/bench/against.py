@@ -6,11 +6,14 @@ git worktree, this one's in place; the rows take their rounds in turn (A B C A B
 each, so that other load on the machine hits them alike. Prints updates/s per row; new over old
 per setup, and whether the two end with the same parameters bit for bit (a change meant to be
 faster only must say yes); each RLPD update against its floor (its matrix products alone,
-``updates.floor_runner``, in this process); and the time one run of each RLPD config would take here.
+``updates.floor_runner``, in this process); each RLPD update against the same update in JAX,
+jitted in rounds of 16 as rfcl runs it (``jax_update``, where jax is installed: the bench extra); and
+the time one run of each RLPD config would take here.
 """
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import statistics
 import subprocess
@@ -26,6 +29,7 @@ from sacr2.bench.worker import SETUPS
 
 ROOT = Path(__file__).resolve().parents[2]
 WORKER = Path(__file__).with_name("worker.py")
+JAX_ROW = "JAX (rfcl's rounds of 16)"
 # RLPD's runs: 261k env steps, 5000 of them random, at each config's updates per env step
 RLPD_RUN_UPDATES = {"rlpd_walltime": (261_000 - 5000) // 2, "rlpd_sample_efficient": (261_000 - 5000) * 16}
 
@@ -33,12 +37,15 @@ RLPD_RUN_UPDATES = {"rlpd_walltime": (261_000 - 5000) // 2, "rlpd_sample_efficie
 class Worker:
     """``run(n)``: n updates in a worker process; blocks until it reports them done."""
 
-    def __init__(self, checkout: Path, setup: str, compile_: bool, env: dict[str, str | None] | None = None) -> None:
-        """``env``: variables to set (a value) or unset (None) for this worker, over this process's."""
+    def __init__(self, checkout: Path, setup: str, compile_: bool, env: dict[str, str | None] | None = None,
+                 command: list[str] | None = None) -> None:
+        """``env``: variables to set (a value) or unset (None) for this worker, over this process's;
+        ``command``: another worker of the same protocol (``jax_update``'s) instead of ``worker.py``."""
         # the worker's source from this checkout, run against ``checkout``'s sacr2 (an older commit has no worker)
         env = {k: v for k, v in {**os.environ, **(env or {}), "PYTHONPATH": str(checkout)}.items() if v is not None}
-        self.proc = subprocess.Popen([sys.executable, "-c", WORKER.read_text(), setup, "1" if compile_ else "0"],
-                                     cwd=checkout, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        command = command or [sys.executable, "-c", WORKER.read_text(), setup, "1" if compile_ else "0"]
+        self.proc = subprocess.Popen(command, cwd=checkout, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     text=True)
         line = self.proc.stdout.readline().split()
         if not line or line[0] != "ready":
             raise RuntimeError(f"worker {setup} in {checkout} did not start")
@@ -67,7 +74,12 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--updates", type=int, default=40, help="updates per round and row")
     p.add_argument("--rounds", type=int, default=11)
     p.add_argument("--rlpd", action=argparse.BooleanOptionalAction, default=True, help="also time RLPD's updates")
+    p.add_argument("--jax", action=argparse.BooleanOptionalAction, default=True,
+                   help="and the same RLPD updates in JAX, jitted as rfcl runs them (sacr2.bench.jax_update)")
     args = p.parse_args(argv)
+    jax = args.rlpd and args.jax and importlib.util.find_spec("jax") is not None
+    if args.rlpd and args.jax and not jax:
+        print("JAX rows left out: jax is not installed (the bench extra has it)")
     with tempfile.TemporaryDirectory() as tmp:
         old = Path(tmp) / "ref"
         subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(old), args.ref], check=True)
@@ -87,6 +99,9 @@ def main(argv: list[str] | None = None) -> None:
                     except RuntimeError:
                         pass  # a commit from before RLPD: its row is left out
                     workers[f"{setup} compiled (this)"] = Worker(ROOT, setup, True)
+                    if jax:
+                        workers[f"{setup} {JAX_ROW}"] = Worker(ROOT, setup, True, command=[
+                            sys.executable, "-m", "sacr2.bench.jax_update", setup])
                     obs, act, batch, hidden, extra = SETUPS[setup]
                     floors[f"{setup} floor"] = floor_runner(Shape(obs, act, tuple(hidden), batch, extra["critics"],
                                                                   extra.get("target_subset")))
@@ -100,11 +115,11 @@ def main(argv: list[str] | None = None) -> None:
     info = machine()
     print(f"CPU: {info['cpu']} ({info['cpu_capability']}), torch {info['torch']}, 1 thread per row; "
           f"load average at the end {load_average()}")
-    print(f"{'row':44s} {'updates/s':>10s} {'first update s':>15s}")
+    print(f"{'row':50s} {'updates/s':>10s} {'first update s':>15s}")
     for name, w in workers.items():
-        print(f"{name:44s} {res[name]['rate']:10.1f} {w.first_update_s:15.1f}")
+        print(f"{name:50s} {res[name]['rate']:10.1f} {w.first_update_s:15.1f}")
     for name in floors:
-        print(f"{name:44s} {res[name]['rate']:10.1f}")
+        print(f"{name:50s} {res[name]['rate']:10.1f}")
     print("\nthis checkout over REF, per setup (median over rounds of the in-round ratio), and whether both "
           "rows end with the same parameters, bit for bit:")
     for name in workers:
@@ -117,6 +132,12 @@ def main(argv: list[str] | None = None) -> None:
         for setup in RLPD_RUN_UPDATES:
             new, floor = res[f"{setup} compiled (this)"]["rounds"], res[f"{setup} floor"]["rounds"]
             print(f"  {setup}: {statistics.median(a / b for a, b in zip(new, floor)):.2f}")
+        if jax:
+            print(f"\nthis checkout's RLPD updates over the same updates in JAX ({JAX_ROW}; median over rounds "
+                  "of the in-round ratio):")
+            for setup in RLPD_RUN_UPDATES:
+                new, ref = res[f"{setup} compiled (this)"]["rounds"], res[f"{setup} {JAX_ROW}"]["rounds"]
+                print(f"  {setup}: {statistics.median(a / b for a, b in zip(new, ref)):.2f}")
         print("\none RLPD run here (261k env steps, updates only, at the measured rate):")
         for setup, updates in RLPD_RUN_UPDATES.items():
             rate = res[f"{setup} compiled (this)"]["rate"]
