@@ -30,4 +30,5 @@ def keep_freed_memory() -> bool:
     if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
         return False
     libc = ctypes.CDLL(None)
-    return bool(libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD))
+    kept = libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD) == 1
+    return libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD) == 1 and kept

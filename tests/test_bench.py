@@ -212,7 +212,7 @@ def test_jax_reference_makes_this_projects_rlpd_update():
         start = [p.detach().clone() for p in agent.parameters()]
         state = J.initial_state([p.detach().numpy().copy() for p in agent.critic.params()],
                                 [p.detach().numpy().copy() for p in agent.actor.params()], float(agent.log_alpha.detach()))
-        update = J.make_update(0.9, cfg.tau, cfg.lr_critic, agent.target_entropy)
+        update = J.make_update(cfg.tau, cfg.lr_critic, agent.target_entropy)
         for seed, batch in enumerate(batches(obs, act, n, count=2)):
             torch.manual_seed(seed)  # the draws SACAgent.update makes: the noise, then the target's critics
             eps, subset = torch.randn(2 * n, act), torch.randperm(cfg.critics)[:2]

@@ -1,4 +1,4 @@
-"""RLPD's update in JAX, jitted as rfcl runs it: the reference that issue 38's speed target names.
+"""RLPD's update in JAX, jitted as rfcl runs it: the reference this project's RLPD update is timed against.
 
 rfcl (ManiSkill's RLPD baseline) is not a package, so this is the same update written in
 ``jax.numpy``, in rfcl's execution structure: one ``jax.jit`` call per round, a ``lax.scan`` over the
@@ -6,8 +6,8 @@ round's updates (rfcl/agents/sac/sac.py, ``update_parameters``), the ensemble as
 (flax's ``nn.vmap`` over Dense, rfcl/models). Its arithmetic is this project's update for the RLPD
 settings (``sacr2.agent.update``: LayerNorm critics, the target's min over a subset, the actor on
 the critics' mean, no entropy in the backup, torch's Adam), so that both sides compute the same
-thing: ``tests/test_bench.py`` checks that one update from the same parameters, batch and noise
-lands on the same parameters. ``python -m sacr2.bench.against`` times it beside the torch update.
+thing: ``tests/test_bench.py`` checks that updates from the same parameters, batches and noise
+land on the same parameters. ``python -m sacr2.bench.against`` times it beside the torch update.
 
 As a worker (``python -m sacr2.bench.jax_update SETUP``) it speaks ``sacr2.bench.worker``'s
 protocol: ``ready SECONDS``, then ``done`` after each line ``N`` (N updates), on one thread.
@@ -72,10 +72,10 @@ def adam(params, grads, m, v, step, lr: float, b1: float = 0.9, b2: float = 0.99
     return params, m, v, step
 
 
-def make_update(gamma: float, tau: float, lr: float, target_entropy: float):
+def make_update(tau: float, lr: float, target_entropy: float):
     """``update(state, batch, eps, subset) -> state``: one RLPD update. ``state``: (critic, target,
     actor, log_alpha, critic Adam (m, v, step), actor Adam (m, v, step)); ``eps`` [2B, A], the rows
-    of s' first; ``subset``: the target's critics (indices)."""
+    of s' first; ``subset``: the target's critics (indices). The batch's ``discount`` holds gamma (1 - d)."""
 
     def update(state, batch, eps, subset):
         cp, tp, ap, la, (cm, cv, cs), (am, av, as_) = state
@@ -137,7 +137,7 @@ def main() -> None:
     agent = SACAgent(obs, act, cfg)
     state = initial_state([p.detach().numpy() for p in agent.critic.params()],
                           [p.detach().numpy() for p in agent.actor.params()], float(agent.log_alpha.detach()))
-    update = make_update(cfg.gamma, cfg.tau, cfg.lr_critic, agent.target_entropy)
+    update = make_update(cfg.tau, cfg.lr_critic, agent.target_entropy)
     pool = batches(obs, act, n)
     rng = np.random.default_rng(0)
     rounds = {}
