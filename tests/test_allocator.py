@@ -49,4 +49,6 @@ def test_freed_buffers_are_reused_without_page_faults() -> None:
     touched = TENSORS * ROUNDS * PAGES
     # blocks served by their own mmap go back to the kernel when freed: each round faults them in again
     assert page_faults("mmap") >= touched // 2
-    assert page_faults("keep") < touched // 100
+    # kept, they come back from the heap: at most a one-time growth of it (one buffer, now and then),
+    # not a round's worth of faults in every round
+    assert page_faults("keep") < TENSORS * PAGES
