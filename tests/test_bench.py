@@ -204,14 +204,13 @@ def test_jax_reference_makes_this_projects_rlpd_update():
 
     obs, act, n = 6, 2, 32
     cfg = SACConfig(actor_hidden=[16, 16], critic_hidden=[16, 16], critics=4, target_subset=2, layer_norm=True,
-                    actor_q="mean", entropy_backup=False, gamma=0.9, init_alpha=0.5)
+                    actor_q="mean", entropy_backup=False, init_alpha=0.5)
 
     def both(cfg: SACConfig):
         torch.manual_seed(0)
         agent = SACAgent(obs, act, cfg)
         start = [p.detach().clone() for p in agent.parameters()]
-        state = J.initial_state([p.detach().numpy().copy() for p in agent.critic.params()],
-                                [p.detach().numpy().copy() for p in agent.actor.params()], float(agent.log_alpha.detach()))
+        state = J.initial_state(agent)
         update = J.make_update(cfg.tau, cfg.lr_critic, agent.target_entropy)
         for seed, batch in enumerate(batches(obs, act, n, count=2)):
             torch.manual_seed(seed)  # the draws SACAgent.update makes: the noise, then the target's critics

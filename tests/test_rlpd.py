@@ -21,9 +21,10 @@ SE = {**SHARED, "num_envs": 1, "steps_per_env": 1, "num_qs": 10, "num_min_qs": 2
 WT = {**SHARED, "num_envs": 8, "steps_per_env": 4, "num_qs": 2, "num_min_qs": 2}
 
 
-def _compose(*overrides):
+def _compose(*overrides, hydra: bool = False):
+    """``hydra``: with the hydra node (an experiment's sweep), which does not resolve outside a run."""
     with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+        return compose("config", overrides=list(overrides), return_hydra_config=hydra)
 
 
 @pytest.mark.parametrize("overrides,published", [(["algo=rlpd"], SE), (["variant=rlpd_walltime"], WT)])
@@ -101,14 +102,12 @@ def test_rlpd_experiments_run_the_rlpd_learners_that_the_figure_draws(experiment
 
     panel = next(p for p in FIGURES["rlpd"].panels if p.title == f"Success, {where}")
     rlpd_members = [m for m in panel.members if m.name.startswith("RLPD")]
-    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
-        sweep = compose("config", overrides=[f"+experiment={experiment}"], return_hydra_config=True)
-        drawn = {}
-        for variant in sweep.hydra.sweeper.params.variant.split(","):
-            cfg = compose("config", overrides=[f"+experiment={experiment}", f"variant={variant}"])
-            flat = upgrade_flat(flatten(OmegaConf.to_container(cfg, resolve=True)))
-            hits = [m.name for m in rlpd_members if matches(flat, m.match)]
-            assert len(hits) == 1, (variant, hits)
-            drawn[hits[0]] = variant
+    drawn = {}
+    for variant in _compose(f"+experiment={experiment}", hydra=True).hydra.sweeper.params.variant.split(","):
+        cfg = _compose(f"+experiment={experiment}", f"variant={variant}")
+        flat = upgrade_flat(flatten(OmegaConf.to_container(cfg, resolve=True)))
+        hits = [m.name for m in rlpd_members if matches(flat, m.match)]
+        assert len(hits) == 1, (variant, hits)
+        drawn[hits[0]] = variant
     assert set(drawn) == {m.name for m in rlpd_members} and len(rlpd_members) == 3
     assert drawn[f"RLPD (wall-time), alpha from 0.01, {where}"] == "rlpd_walltime_low_alpha"

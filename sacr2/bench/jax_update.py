@@ -114,31 +114,23 @@ def make_round(update):
     return jax.jit(lambda state, batches, eps, subsets: jax.lax.scan(body, state, (batches, eps, subsets))[0])
 
 
-def initial_state(critic: Sequence[np.ndarray], actor: Sequence[np.ndarray], log_alpha: float):
-    """The state ``make_update`` reads, from the torch agent's parameter arrays (``EnsembleCritic.params``,
-    ``TanhGaussianActor.params`` order) with Adam at step 0."""
-    cp = [jnp.asarray(p) for p in critic]
-    ap = [jnp.asarray(p) for p in actor] + [jnp.asarray(log_alpha, jnp.float32)]
+def initial_state(agent):
+    """The state ``make_update`` reads, copied from a ``SACAgent``'s parameters (``EnsembleCritic.params``,
+    ``TanhGaussianActor.params`` order), the target equal to the critics, Adam at step 0."""
+    cp = [jnp.array(p.detach().numpy()) for p in agent.critic.params()]
+    ap = [jnp.array(p.detach().numpy()) for p in [*agent.actor.params(), agent.log_alpha]]
     zeros = lambda ps: [jnp.zeros_like(p) for p in ps]  # noqa: E731
     return (cp, list(cp), ap[:-1], ap[-1], (zeros(cp), zeros(cp), jnp.zeros((), jnp.float32)),
             (zeros(ap), zeros(ap), jnp.zeros((), jnp.float32)))
 
 
 def main() -> None:
-    import torch
+    from sacr2.bench.worker import build
 
-    from sacr2.agent import SACAgent, SACConfig
-    from sacr2.bench.worker import SETUPS, batches
-
-    setup = sys.argv[1]
-    obs, act, n, hidden, extra = SETUPS[setup]
-    torch.manual_seed(0)
-    cfg = SACConfig(actor_hidden=hidden, critic_hidden=hidden, **extra)
-    agent = SACAgent(obs, act, cfg)
-    state = initial_state([p.detach().numpy() for p in agent.critic.params()],
-                          [p.detach().numpy() for p in agent.actor.params()], float(agent.log_alpha.detach()))
+    agent, pool = build(sys.argv[1], False)  # the torch rows' agent and batches: the same start
+    cfg, (n, act) = agent.cfg, pool[0]["action"].shape
+    state = initial_state(agent)
     update = make_update(cfg.tau, cfg.lr_critic, agent.target_entropy)
-    pool = batches(obs, act, n)
     rng = np.random.default_rng(0)
     rounds = {}
 
