@@ -9,8 +9,10 @@ import sys
 
 import pytest
 
+from skips import NOT_GLIBC
+
 pytestmark = pytest.mark.skipif(platform.system() != "Linux" or platform.libc_ver()[0] != "glibc",
-                                reason="mallopt is glibc's")
+                                reason=NOT_GLIBC)
 
 TENSORS, ROUNDS = 8, 10
 PAGES = 10 * 256 * 256 * 4 // 4096  # one [10, 256, 256] float tensor: an RLPD critic layer's activations

@@ -7,6 +7,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
+from skips import NO_TMPFS
 from test_cli import ROOT, run_cli
 
 SMOKE = ["algo=sac", "budget=smoke", "logger.rollout_every=0"]
@@ -47,7 +48,7 @@ def small_disk(tmp_path):
     mount.mkdir()
     done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2500k", "tmpfs", str(mount)], capture_output=True)
     if done.returncode != 0:
-        pytest.skip("cannot mount a small tmpfs here (needs root)")
+        pytest.skip(NO_TMPFS)
     yield mount
     subprocess.run(["umount", str(mount)], check=False)
 

@@ -23,10 +23,8 @@ from test_cli import ROOT
 from test_run_folder import wait_for
 
 if importlib.util.find_spec("ray") is None or importlib.util.find_spec("hydra_plugins.hydra_ray_launcher") is None:
-    MISSING = 'Ray is not installed: pip install -e ".[ray]" (make test installs it)'
-    if os.environ.get("CI") == "true":  # CI installs it with make test: a skip there would hide a broken set-up
-        pytest.fail(MISSING, pytrace=False)
-    pytest.skip(MISSING, allow_module_level=True)
+    # CI installs it with make test: there the skip fails the run (tests/conftest.py)
+    pytest.skip('Ray is not installed: pip install -e ".[ray]" (make test installs it)', allow_module_level=True)
 
 RAY = Path(sys.executable).with_name("ray")
 # checkpoint_every cannot change metrics.csv (sacr2.log.run_folder): it only gives the killed run
