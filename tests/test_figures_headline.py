@@ -121,7 +121,7 @@ def test_bad_input_is_one_line_and_leaves_the_readme(results: Path, tmp_path: Pa
     assert "nope_summary.csv" in err and "--figure nope" in err
 
 
-def test_committed_readme_matches_the_committed_tables() -> None:
-    """The README's numbers are the records' numbers: redraw a figure and not the README, and this fails."""
-    assert main(["--spec", str(ROOT / "docs/results/headline.yaml"), "--readme", str(ROOT / "README.md"),
+def test_committed_results_page_matches_the_committed_tables() -> None:
+    """docs/results.md's headline numbers are the records' numbers: redraw a figure and not the page, and this fails."""
+    assert main(["--spec", str(ROOT / "docs/results/headline.yaml"), "--readme", str(ROOT / "docs/results.md"),
                  "--check"]) == 0
