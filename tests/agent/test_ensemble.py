@@ -56,6 +56,37 @@ def test_target_is_the_min_over_a_seeded_subset_of_the_ensemble(compile):
     assert torch.allclose(result.td_error, (q - y).abs().mean(0), atol=1e-5)
 
 
+def test_nstep_target_is_the_min_over_the_same_subset():
+    """With L_n the n-step target y_n = R_n + gamma^m (min over the update's M critics at s_n - alpha log pi),
+    the same subset as y_1's, both against plain per-member matmuls."""
+    cfg = SACConfig(actor_hidden=[16], critic_hidden=[16, 16], critics=5, target_subset=2, init_alpha=0.3,
+                    nstep=True, nstep_weight=0.5)
+    torch.manual_seed(1)
+    agent = SACAgent(OBS, ACT, cfg)
+    b = random_batch(N, OBS, ACT, 1)
+    before = copy.deepcopy(agent)
+    rng = torch.get_rng_state()
+    result = agent.update(b)
+    torch.set_rng_state(rng)
+    eps = torch.randn(3 * N, ACT)  # N rows at s', N at s_n, then N at s
+    subset = torch.randperm(5)[:2]
+    with torch.no_grad():
+        q = critic_ref(before.critic, b["obs"], b["action"])
+        targets = {}
+        for name, obs, rows, ret, disc in (("1", b["next_obs"], eps[:N], b["reward"], b["discount"]),
+                                           ("n", b["nstep_obs"], eps[N:2 * N], b["nstep_return"], b["nstep_discount"])):
+            a2, lp2 = _policy_ref(before.actor, obs, rows)
+            next_q = critic_ref(before.critic_target, obs, a2)  # [5, N]
+            targets[name] = ret + disc * (next_q[subset].min(0).values - 0.3 * lp2)
+            targets[name + "_all"] = ret + disc * (next_q.min(0).values - 0.3 * lp2)
+        ln = sum((b["weight"] * (q[e] - targets["n"]) ** 2).mean() for e in range(5))
+        ln_all = sum((b["weight"] * (q[e] - targets["n_all"]) ** 2).mean() for e in range(5))
+        l1 = sum((b["weight"] * (q[e] - targets["1"]) ** 2).mean() for e in range(5))
+    assert abs(float(ln) - float(ln_all)) > 1e-3 * float(ln)  # the subset's y_n is not the ensemble's
+    assert float(result.metrics["loss/critic_nstep"]) == pytest.approx(float(ln), rel=1e-5)
+    assert float(result.metrics["loss/critic_1step"]) == pytest.approx(float(l1), rel=1e-5)
+
+
 def test_each_update_draws_its_own_subset_from_the_run_stream():
     cfg = SACConfig(actor_hidden=[8], critic_hidden=[8], critics=10, target_subset=2)
     torch.manual_seed(3)

@@ -96,3 +96,36 @@ def test_temperature_falls_by_its_learning_rate_per_update_while_entropy_is_abov
         assert float(result.metrics["policy/entropy"]) > agent.target_entropy   # the premise, every update
     # the gradient's size varies from update to update, so Adam's steps are lr within a few percent
     assert agent.log_alpha.item() - math.log(alpha_0) == pytest.approx(-lr * n, rel=0.02)
+
+
+@pytest.mark.parametrize("q_filter", [True, False])
+def test_q_filter_clones_only_the_demo_actions_the_critic_prefers(q_filter):
+    """Eq. 8's 1[Q(s, a) > Q(s, pi(s))], on critics made to read Q(s, a) = a_0 and a policy whose mean
+    action is 0: a demo action with a_0 > 0 is cloned, one with a_0 < 0 is not."""
+    torch.manual_seed(0)
+    agent = SACAgent(3, 2, SACConfig(actor_hidden=[4], critic_hidden=[4, 4], bc=True, q_filter=q_filter,
+                                     lr_critic=0.0))  # the critic the actor's step sees is this one
+    with torch.no_grad():
+        first, second, out = agent.critic.layers
+        for layer in (first, second, out):
+            layer.weight.zero_()
+            layer.bias.zero_()
+        first.weight[:, 3, 0] = 1.0      # h1_0 = a_0 + 2 (input: 3 obs, then the action): > 0, so ReLU passes it
+        first.bias[:, 0, 0] = 2.0
+        second.weight[:, 0, 0] = 1.0     # h2_0 = h1_0
+        out.weight[:, 0, 0] = 1.0        # Q = h2_0 - 2 = a_0, in every critic
+        out.bias[:, 0, 0] = -2.0
+        agent.actor.head.weight.zero_()
+        agent.actor.head.bias.zero_()    # pi(s) = tanh(0) = 0: Q(s, pi(s)) = 0
+    batch = _batch(n=6)
+    demo_actions = torch.tensor([[0.5, 0.1], [-0.5, 0.3], [0.8, -0.6], [-0.2, 0.9]])
+    batch["action"] = torch.cat([demo_actions, torch.tensor([[0.9, 0.9], [-0.9, -0.9]])])
+    batch["is_demo"] = torch.tensor([True, True, True, True, False, False])
+    with torch.no_grad():
+        assert torch.allclose(critic_ref(agent.critic, batch["obs"], batch["action"]), batch["action"][:, 0].expand(2, 6))
+    result = agent.update(batch)
+    # by hand: ||0 - a||^2 of the demo actions, over the 4 demo samples of the batch
+    preferred = 0.5 ** 2 + 0.1 ** 2 + 0.8 ** 2 + 0.6 ** 2     # a_0 = 0.5 and 0.8: Q above the policy's
+    others = 0.5 ** 2 + 0.3 ** 2 + 0.2 ** 2 + 0.9 ** 2        # a_0 = -0.5 and -0.2: Q below it
+    expected = preferred / 4 if q_filter else (preferred + others) / 4
+    assert float(result.metrics["loss/bc"]) == pytest.approx(expected, rel=1e-5)
