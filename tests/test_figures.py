@@ -6,6 +6,7 @@ row per episode with known success sequences. Most checks use a rolling window o
 that the arithmetic stays small.
 """
 import csv
+import itertools
 import math
 import os
 import subprocess
@@ -23,7 +24,7 @@ pytest.importorskip("rliable", reason="needs the figures extra")
 from sacr2 import figures as F  # noqa: E402
 from sacr2.figures import compare, paper  # noqa: E402
 from sacr2.figures.__main__ import main as figures_main  # noqa: E402
-from sacr2.figures.summary import trimmed_iqm  # noqa: E402
+from sacr2.figures.summary import bootstrap_ci, probability_of_improvement, trimmed_iqm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -172,7 +173,10 @@ def test_iqm_follows_rliable():
         x = rng.random(n)
         assert trimmed_iqm(x) == pytest.approx(float(metrics.aggregate_iqm(x.reshape(-1, 1))), abs=1e-12)
     point, lo, hi = F.iqm_ci([0.1, 0.5, 0.6, 1.0], reps=2000)
-    assert point == pytest.approx(0.55) and 0.1 <= lo <= point <= hi <= 1.0
+    assert point == pytest.approx(0.55)
+    # the bounds are the bootstrap's 2.5% and 97.5% quantiles, up to Monte Carlo error
+    exact = exact_bootstrap([0.1, 0.5, 0.6, 1.0], trimmed_iqm)
+    assert is_quantile(lo, exact, 0.025, 2000) and is_quantile(hi, exact, 0.975, 2000)
     assert F.iqm_ci([0.7] * 4, reps=200) == pytest.approx((0.7, 0.7, 0.7))
     # the same seed gives the same CI whatever numpy's global generator holds (rliable draws from it)
     x = rng.random(5)
@@ -186,6 +190,48 @@ def test_iqm_follows_rliable():
     assert F.iqm_ci(x, reps=200, seed=4) != first       # and the seed does reach the bootstrap
 
 
+def exact_bootstrap(values, stat) -> np.ndarray:
+    """The statistic over every one of the n^n resamples of n values, each as likely: the
+    distribution a bootstrap over seeds draws from, without Monte Carlo error."""
+    v = np.asarray(values, dtype=float)
+    return np.array([stat(v[list(i)]) for i in itertools.product(range(len(v)), repeat=len(v))])
+
+
+def is_quantile(x: float, exact: np.ndarray, q: float, reps: int) -> bool:
+    """x is a q-quantile of the exact distribution, within the error of ``reps`` draws (4 s.d.)."""
+    tol = 4 * math.sqrt(q * (1 - q) / reps)
+    return np.mean(exact < x - 1e-12) <= q + tol and np.mean(exact <= x + 1e-12) >= q - tol
+
+
+def test_probability_of_improvement_and_its_ci_by_hand():
+    x, y = [0.2, 0.4, 0.5, 0.9], [0.1, 0.3, 0.5, 0.6]
+    # 16 pairs: x > y in 9 (0.2 > 0.1; 0.4 > 0.1, 0.3; 0.5 > 0.1, 0.3; 0.9 > all four), one tie (0.5, 0.5)
+    point, lo, hi = probability_of_improvement(x, y, reps=1000, ci=0.8)
+    assert point == pytest.approx(9.5 / 16)
+    assert probability_of_improvement(y, x, reps=10)[0] == pytest.approx(6.5 / 16)  # the other way round
+
+    # each set of runs resampled on its own: all 256 x 256 pairs of resamples
+    ix = np.array(list(itertools.product(range(4), repeat=4)))
+    xs, ys = np.asarray(x)[ix], np.asarray(y)[ix]
+    gt = (xs[:, None, :, None] > ys[None, :, None, :]).mean((2, 3))
+    eq = (xs[:, None, :, None] == ys[None, :, None, :]).mean((2, 3))
+    exact = (gt + 0.5 * eq).ravel()
+    assert is_quantile(lo, exact, 0.1, 1000) and is_quantile(hi, exact, 0.9, 1000)
+    assert 0.25 < lo < point < hi < 1.0   # a real interval, not the degenerate one of constant data
+
+
+def test_bootstrap_ci_is_the_stratified_bootstrap_of_the_statistic():
+    """bootstrap_ci at two sizes of interval, against the exact bootstrap of a 4-seed IQM."""
+    x = [0.2, 0.4, 0.5, 0.9]
+    exact = exact_bootstrap(x, trimmed_iqm)
+    for ci, (q_lo, q_hi) in ((0.8, (0.1, 0.9)), (0.95, (0.025, 0.975))):
+        point, interval = bootstrap_ci({"x": np.reshape(x, (-1, 1))}, lambda s: np.array([trimmed_iqm(s)]),
+                                                 reps=2000, ci=ci, seed=5)
+        assert point["x"][0] == pytest.approx(0.45)
+        lo, hi = interval["x"][:, 0]
+        assert is_quantile(lo, exact, q_lo, 2000) and is_quantile(hi, exact, q_hi, 2000), (ci, lo, hi)
+
+
 def test_auc_and_aggregate_table(abc):
     (v,) = variants_of(abc)
     a = v.runs[0]
@@ -195,7 +241,15 @@ def test_auc_and_aggregate_table(abc):
     agg = F.aggregate_table([v], window=4, reps=500).iloc[0]
     assert agg.auc_horizon == 400                                    # the shortest run
     assert agg.final_success_iqm == pytest.approx(0.25)               # 3 values: int(0.75) = 0 cut
-    assert agg.final_success_ci_low <= agg.final_success_iqm <= agg.final_success_ci_high
+    # each CI is its own column's: the 2.5% and 97.5% quantiles of the bootstrap over the 3 seeds
+    finals = [F.final_success(r, 4) for r in v.runs]
+    aucs = [F.auc(r, 400, 4) for r in v.runs]
+    assert finals == [0.75, 0.0, 0.0] and len(set(aucs)) == 3
+    for values, low, high in ((finals, agg.final_success_ci_low, agg.final_success_ci_high),
+                              (aucs, agg.auc_ci_low, agg.auc_ci_high)):
+        exact = exact_bootstrap(values, np.mean)   # 3 values: the IQM is the mean
+        assert is_quantile(low, exact, 0.025, 500) and is_quantile(high, exact, 0.975, 500)
+    assert agg.auc_iqm == pytest.approx(np.mean(aucs))
     assert agg.n_seeds == 3
 
 
@@ -606,14 +660,16 @@ def test_rerun_blueprint_and_command(abc, tmp_path, capsys):
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].endswith(f"{dirs[1] / 'run.rrd'} {tmp_path / 'cmp' / 'compare.rbl'}")
     assert lines[1].endswith(str(tmp_path / "cmp" / "compare.rrd"))
-    if compare.RERUN.exists():   # the recording and the blueprint load in Rerun's own reader
-        proc = subprocess.run([str(compare.RERUN), "rrd", "print", str(tmp_path / "cmp" / "compare.rrd")],
-                              capture_output=True, text=True, timeout=60)
-        assert proc.returncode == 0, proc.stderr
-        assert all(f"/compare/sac/s{seed} - data columns: [Scalars:scalars]" in proc.stdout for seed in (0, 1, 2))
-        proc = subprocess.run([str(compare.RERUN), "rrd", "print", str(bp)], capture_output=True, text=True, timeout=60)
-        assert proc.returncode == 0, proc.stderr
-        assert '"sacr2"' in proc.stdout and "Blueprint" in proc.stdout and proc.stdout.count("/view/") >= 4
+    # the recording and the blueprint load in Rerun's own reader (its CLI ships with rerun-sdk, a
+    # dependency of the project)
+    assert compare.RERUN.exists(), f"no Rerun CLI at {compare.RERUN}"
+    proc = subprocess.run([str(compare.RERUN), "rrd", "print", str(tmp_path / "cmp" / "compare.rrd")],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert all(f"/compare/sac/s{seed} - data columns: [Scalars:scalars]" in proc.stdout for seed in (0, 1, 2))
+    proc = subprocess.run([str(compare.RERUN), "rrd", "print", str(bp)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert '"sacr2"' in proc.stdout and "Blueprint" in proc.stdout and proc.stdout.count("/view/") >= 4
 
 
 # --- notebook ------------------------------------------------------------------------------
