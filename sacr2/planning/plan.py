@@ -6,6 +6,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+class PlanFailure(Exception):
+    """A motion planned after the episode started (a demo script's ``next_plan``) found no path."""
+
+
 @dataclass
 class Plan:
     """A timed joint trajectory from the start configuration to an IK solution of the target."""

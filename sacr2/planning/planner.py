@@ -81,6 +81,22 @@ class MotionPlanner:
                 return q
         return None
 
+    def quickest_pose_ik(self, position: np.ndarray, rotations: "list[np.ndarray]",
+                         q_seed: np.ndarray) -> tuple[np.ndarray, int] | None:
+        """Of several acceptable TCP rotations at one position (a grasp that any of a box's face
+        pairs serves), the IK solution the arm reaches first from q_seed, the smallest
+        max_i |q_i - q_seed,i| (every joint has the same speed limit), and its index; None if none
+        is reachable."""
+        best, best_cost = None, np.inf
+        for k, R in enumerate(rotations):
+            q = self.pose_ik(position, R, q_seed)
+            if q is None:
+                continue
+            cost = float(np.max(np.abs(q - q_seed)))
+            if cost < best_cost:
+                best, best_cost = (q, k), cost
+        return best
+
     # ------------------------------------------------------------------ paths
     def segment_free(self, qa: np.ndarray, qb: np.ndarray, resolution: float | None = None) -> bool:
         """Every configuration on the straight joint segment qa-qb (at the resolution) is free."""

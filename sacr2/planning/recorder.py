@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from sacr2.planning.plan import Plan
+from sacr2.planning.plan import Plan, PlanFailure
 
 
 @dataclass
@@ -78,7 +78,12 @@ def delta_action(q_next: np.ndarray, qd_next: np.ndarray, q: np.ndarray, *, delt
 class DemoScript(Protocol):
     """A task's demo planning (tasks/<task>_demo.py): what to do in an episode just reset.
 
-    The recorder knows no task: the script reads the goal off the env and plans it."""
+    The recorder knows no task: the script reads the goal off the env and plans it. A script
+    whose later motions depend on where the objects ended up (a peg that slid in the grasp) may
+    also define ``next_plan(base, q, step) -> Plan | None``: called when the current reference
+    ends, with the measured arm configuration; a Plan from q is tracked next, None holds the last
+    point to the end, and :class:`~sacr2.planning.plan.PlanFailure` counts the episode as a plan
+    failure."""
 
     def plan(self, base: Any, q: np.ndarray) -> Plan | None: ...
 
@@ -119,12 +124,24 @@ class DemoRecorder:
         """
         self.env.reset(seed=int(seed))
         q = self._qpos()
-        plan = self.script.plan(self.base, q)
+        first = plan = self.script.plan(self.base, q)
         if plan is None:
             return False, 0, None
         success, steps = False, 0
+        start = 0  # the env step at which the reference tracked now began
+        staged = hasattr(self.script, "next_plan")
         for k in range(self.max_steps):
-            i = min(k + 1, plan.steps)  # after the reference ends, hold its last point
+            if staged and k + 1 - start > plan.steps:
+                try:
+                    following = self.script.next_plan(self.base, q, k)
+                except PlanFailure:
+                    self.env.flush_trajectory(save=False)
+                    return False, steps, None
+                if following is None:
+                    staged = False
+                else:
+                    plan, start = following, k
+            i = min(k + 1 - start, plan.steps)  # after the reference ends, hold its last point
             a = delta_action(plan.q[i], plan.qd[i], q, delta_max=self.delta_max, velocity_lead=self.velocity_lead)
             if self.has_gripper:
                 a = np.append(a, 1.0 if plan.gripper is None else plan.gripper[i])
@@ -139,7 +156,7 @@ class DemoRecorder:
                 success = bool(info["success"][0])
                 break
         self.env.flush_trajectory(save=success or self.keep_failures)
-        return success, steps, plan
+        return success, steps, first
 
 
 def episode_seeds(seed: int, n: int) -> list[int]:
