@@ -46,7 +46,9 @@ def test_nan_loss_stops_with_the_loss_named_and_the_good_checkpoint_kept(tmp_pat
 def small_disk(tmp_path):
     mount = tmp_path / "disk"
     mount.mkdir()
-    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2500k", "tmpfs", str(mount)], capture_output=True)
+    # 500 kB: room for the run's first checkpoint (~200 kB with the small networks below, written
+    # beside the last one), not for its later ones, which the replay makes larger
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=500k", "tmpfs", str(mount)], capture_output=True)
     if done.returncode != 0:
         pytest.skip(NO_TMPFS)
     yield mount
@@ -55,15 +57,18 @@ def small_disk(tmp_path):
 
 def test_full_disk_is_one_line_and_the_previous_checkpoint_survives(small_disk):
     run = small_disk / "run"
-    proc = run_cli(*SMOKE, "budget.updates=2000", "train.checkpoint_every=100", f"hydra.run.dir={run}", cwd=ROOT)
+    proc = run_cli(*SMOKE, "budget.updates=2000", "train.checkpoint_every=50", "algo.actor_hidden=[32,32]",
+                   "algo.critic_hidden=[32,32]", f"hydra.run.dir={run}", cwd=ROOT)
     assert proc.returncode == 2, proc.stderr[-2000:]
     last = proc.stderr.strip().splitlines()[-1]
     assert last.startswith("error: ") and "No space left on device" in last, last
     assert "Traceback" not in proc.stderr
-    ckpt = run / "checkpoint.pt"
-    if ckpt.exists():  # a checkpoint written before the disk filled is intact
-        state = torch.load(ckpt, weights_only=False)
-        assert state["counters"]["updates"] % 100 == 0
+    # a checkpoint written before the disk filled is there and intact, no half-written one beside it
+    state = torch.load(run / "checkpoint.pt", weights_only=False)
+    assert state["counters"]["updates"] > 0 and state["counters"]["updates"] % 50 == 0
+    assert not state["counters"]["finished"]
+    assert all(torch.isfinite(v).all() for v in state["agent"].values())
+    assert sorted(p.name for p in run.iterdir() if "checkpoint" in p.name) == ["checkpoint.pt"]
     rows = (run / "metrics.csv").read_text().splitlines()
     assert rows[0].startswith("episode,env_step")
     assert all(len(r.split(",")) == 9 for r in rows[1:-1])  # only the row being written may be cut
