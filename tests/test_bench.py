@@ -121,7 +121,7 @@ def test_interleaved_and_paper_run_arithmetic():
 
 def test_replicas_share_the_units_fairly_and_measure_their_spread():
     done = [[], [], []]
-    slow = {2: 0.002}  # the third replica takes 2 ms a unit longer
+    slow = {0: 0.002}  # the first replica takes 2 ms a unit longer
 
     def replica(i):
         def run(n):
@@ -136,7 +136,13 @@ def test_replicas_share_the_units_fairly_and_measure_their_spread():
     r(1)  # and back to the first
     assert done == [[3, 1], [2, 1], [2, 1]]
     assert sum(map(sum, done)) == 10 and r.units == [4, 3, 3]
-    assert r.spread() > 0.5  # the sleeping replica is far slower per unit than the others
+    # each replica's time is its own: the sleeper's at least its 4 units' sleep
+    assert r.seconds[0] >= 4 * slow[0] and r.seconds[0] > max(r.seconds[1:])
+    # the spread by hand, from the times and units measured: slowest time per unit over fastest, minus one
+    per_unit = [r.seconds[i] / r.units[i] for i in range(3)]
+    assert r.spread() == pytest.approx(max(per_unit) / min(per_unit) - 1, rel=1e-12)
+    # a spread of the totals would read 4/3 of it: the slowest replica ran 4 units, the fastest 3
+    assert max(per_unit) / min(per_unit) == pytest.approx(0.75 * max(r.seconds) / min(r.seconds), rel=1e-12)
     assert Replicas([replica(0)]).spread() is None
 
 

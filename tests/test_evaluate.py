@@ -109,7 +109,9 @@ def test_values_true_gives_every_step_the_critics_value_of_the_action_taken(run_
     assert [r["episodes"] for r in ev["values_by_steps_to_go"]][:1] == ([len(wins)] if wins else [])
     assert ev["value_slopes"] == {"1-10": slope(ev["values_by_steps_to_go"], 1, 10),
                                   "10-30": slope(ev["values_by_steps_to_go"], 10, 30)}
-    assert ev["alpha"] > 0
+    # the checkpoint's temperature, moved by its 20 updates from algo.init_alpha = 1
+    assert ev["alpha"] == pytest.approx(float(state["agent"]["log_alpha"].exp()), rel=1e-6)
+    assert ev["alpha"] != pytest.approx(float(cfg.algo.init_alpha), rel=1e-4)
 
 
 def test_a_folder_without_a_checkpoint_is_refused_in_one_line(tmp_path):

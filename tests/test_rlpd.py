@@ -78,8 +78,17 @@ def test_updates_due_pays_u_updates_per_k_env_steps(k, u, n):
     for _ in range(96):
         due.append(updates_due(steps, n, k, u))
         steps += n
-    # by hand: after each collector step, u for every multiple of k passed
-    assert due == [u * ((i + 1) * n // k - i * n // k) for i in range(96)]
+    # by hand, one env step at a time: each k-th env step since the start owes u updates, paid
+    # after the collector step it belongs to
+    by_hand, env_steps = [], 0
+    for _ in range(96):
+        owed = 0
+        for _ in range(n):
+            env_steps += 1
+            if env_steps % k == 0:
+                owed += u
+        by_hand.append(owed)
+    assert due == by_hand
     assert sum(due) == u * (96 * n // k)
     if (k, u, n) == (1, 16, 1):
         assert set(due) == {16}  # RLPD sample-efficient: 16 updates after every env step
