@@ -42,12 +42,13 @@ class TaskSpec:
 @functools.cache
 def _specs() -> dict[str, TaskSpec]:
     """Every task of the project, in the order error messages list them."""
-    from tasks import pick, reach, stack
+    from tasks import peg, pick, reach, stack
 
     return {
         reach.ENV_ID: TaskSpec(reach.ENV_ID, reach.ROBOT_BASE_POS, reach.scene_points, "tasks.reach_demo:ReachScript"),
         pick.ENV_ID: TaskSpec(pick.ENV_ID, pick.ROBOT_BASE_POS, pick.scene_points, "tasks.pick_demo:PickScript"),
         stack.ENV_ID: TaskSpec(stack.ENV_ID, stack.ROBOT_BASE_POS, stack.scene_points, "tasks.stack_demo:StackScript"),
+        peg.ENV_ID: TaskSpec(peg.ENV_ID, peg.ROBOT_BASE_POS, peg.scene_points, "tasks.peg_demo:PegScript"),
     }
 
 

@@ -232,6 +232,30 @@ class MotionPlanner:
         return None
 
 
+    def line(self, q_start: np.ndarray, position: np.ndarray, rotation: np.ndarray, *,
+             spacing: float = 0.01) -> Plan | None:
+        """A timed motion that keeps the TCP on the straight line from where it is at q_start to
+        a world pose (IK waypoints every ``spacing`` m, each from the last): a joint-space
+        segment bends in the world by millimetres over ten centimetres, more than a tight fit
+        leaves. None if a waypoint has no IK solution near the last or a segment collides."""
+        q_start = np.asarray(q_start, float)
+        p0, _ = self.robot.tcp_pose(q_start)
+        target = np.asarray(position, float)
+        n = max(1, math.ceil(float(np.linalg.norm(target - p0)) / spacing))
+        waypoints, q = [q_start], q_start
+        for k in range(1, n + 1):
+            q_next = solve_pose(self.robot, p0 + (target - p0) * k / n, np.asarray(rotation, float), q.copy(), q,
+                                self._ik)
+            if q_next is None or float(np.max(np.abs(q_next - q))) > 0.5 or not self.segment_free(q, q_next):
+                return None  # no solution, or a jump to another branch of the arm's IK
+            waypoints.append(q_next)
+            q = q_next
+        path = np.stack(waypoints)
+        q_t, qd, dense = self.time_parametrize(path)
+        if not all(self.segment_free(a, b) for a, b in zip(dense[:-1], dense[1:])):
+            return None
+        return Plan(q=q_t, qd=qd, waypoints=path, q_goal=q, method="line")
+
 def _subdivide(waypoints: np.ndarray) -> np.ndarray:
     """Insert the midpoint of every segment, so a spline through them hugs the polyline."""
     mids = (waypoints[:-1] + waypoints[1:]) / 2

@@ -131,6 +131,23 @@ class RobotModel:
         for other in self._boxes:  # a new GeometryData starts with every pair active
             self.enable(other, False)
 
+    def resize(self, name: str, half_size: np.ndarray, *, offset: np.ndarray | None = None) -> None:
+        """Give box ``name`` new half sizes (an object whose size is drawn per episode), and a held
+        box a new ``offset`` from the TCP; each box keeps whether it is switched on."""
+        oid, _ = self._boxes[name]
+        obj = self.geom.geometryObjects[oid]
+        obj.geometry = coal.Box(*(2 * np.asarray(half_size, float)))
+        if offset is not None:
+            if obj.parentJoint == 0:
+                raise ValueError(f"box {name!r} is fixed in the world: place it instead")
+            frame = self.model.frames[self.tcp_frame]
+            obj.placement = frame.placement * pin.SE3(np.eye(3), np.asarray(offset, float))
+        active = list(self.gdata.activeCollisionPairs)
+        self.gdata = pin.GeometryData(self.geom)  # its collision functors hold the old shapes
+        for k, on in enumerate(active):
+            if not on:
+                self.gdata.deactivateCollisionPair(k)
+
     def place(self, name: str, position: np.ndarray, rotation: np.ndarray | None = None) -> None:
         """Put the world box ``name`` at a world pose."""
         oid, _ = self._boxes[name]
