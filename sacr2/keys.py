@@ -68,6 +68,8 @@ TRAJECTORY_FILE = or_null(text("a ManiSkill trajectory file (.h5), demo=file's i
 PLANNED = ("demo.source", "planner")        # the motion planner's keys (conf/demo/planner.yaml)
 REACH = ("task.id", "ReachTarget-v1")       # the reach's ball (conf/task/reach.yaml)
 PICK = ("task.id", "PickCube-v1")           # the pick's demo script (conf/task/pick.yaml)
+STACK = ("task.id", "StackCube-v1")         # the stack's demo script (conf/task/stack.yaml)
+PEG = ("task.id", "PegInsertionSide-v1")    # the peg's demo script (conf/task/peg.yaml)
 
 KEYS: dict[str, Key] = {
     # -- the run (conf/config.yaml)
@@ -181,6 +183,22 @@ KEYS: dict[str, Key] = {
     "task.grasp.clearance": Key(NON_NEGATIVE, where=PICK),
     "task.grasp.v_max": Key(POSITIVE, where=PICK),
     "task.grasp.a_max": Key(POSITIVE, where=PICK),
+    "task.grasp.hover": Key(POSITIVE, where=STACK),     # the stack's demo script, beside the pick's keys
+    "task.grasp.drop": Key(NON_NEGATIVE, where=STACK),
+    "task.grasp.release_steps": Key(POSITIVE_INT, where=STACK),
+    "task.grasp.travel_v_max": Key(POSITIVE, where=STACK),
+    "task.insert.pregrasp": Key(POSITIVE, where=PEG),        # the peg's demo script
+    "task.insert.height": Key(NUMBER, where=PEG),
+    "task.insert.settle_steps": Key(NON_NEGATIVE_INT, where=PEG),
+    "task.insert.close_steps": Key(POSITIVE_INT, where=PEG),
+    "task.insert.lift": Key(POSITIVE, where=PEG),
+    "task.insert.standoff": Key(NON_NEGATIVE, where=PEG),
+    "task.insert.refine": Key(NON_NEGATIVE_INT, where=PEG),
+    "task.insert.tolerance": Key(POSITIVE, where=PEG),
+    "task.insert.push": Key(NON_NEGATIVE, where=PEG),
+    "task.insert.v_max": Key(POSITIVE, where=PEG),
+    "task.insert.a_max": Key(POSITIVE, where=PEG),
+    "task.insert.insert_v_max": Key(POSITIVE, where=PEG),
 }
 
 # The keys that feed the agent, by the SACConfig field each sets.
