@@ -22,6 +22,10 @@ train:
   log_every: 250            # updates between scalar logs to Rerun
   success_window: 100       # paper fig. 2: curves smoothed over a rolling window of 100 episodes
 
+eval:                       # evaluation during training, as ManiSkill reports it (sacr2/evaluation.py)
+  every: 0                  # env steps between evaluations (eval.csv, eval/* scalars); 0 = off. ManiSkill's RLPD: 10000
+  episodes: 50              # deterministic episodes per evaluation (ManiSkill's RLPD README: num_eval_envs x its eval steps)
+
 logger:
   spawn: false              # true: stream to a live Rerun viewer as well as to run.rrd
   rollout_every: 500        # episodes between logged evaluation rollouts (camera + 3-D); 0 = never

@@ -5,6 +5,11 @@ this staging area and enters the replay as part of a whole ``Episode``. With ``n
 sub-environments run in lockstep but their episodes end at different steps: each has its own
 staging row, its own episode index and its own reset, so every episode is exactly the one a
 single environment would produce for the same seed and actions.
+
+Two settings (``task.end_on_success``): the paper's, where an episode ends at its first success
+(the env's termination), and ManiSkill's (its ``CPUGymWrapper(ignore_terminations=True)``), where
+termination is ignored and every episode runs to its time limit; there an episode's ``success`` is
+success at any step (ManiSkill's success_once) and ``success_at_end`` the success after its last.
 """
 from __future__ import annotations
 
@@ -37,8 +42,10 @@ class EpisodeCollector:
     form, is still accepted with ``num_envs == 1``.)
     """
 
-    def __init__(self, env, episode_seed: Callable[[int], int], start_hook: StartHook | None = None) -> None:
+    def __init__(self, env, episode_seed: Callable[[int], int], start_hook: StartHook | None = None,
+                 end_on_success: bool = True) -> None:
         self.env = env
+        self.end_on_success = end_on_success
         base = env.unwrapped
         self.num_envs = int(base.num_envs)
         self.device = torch.device(base.device)
@@ -55,6 +62,7 @@ class EpisodeCollector:
         # action (obs_buf[i, length[i]] is its current one), act_buf / rew_buf its t-th action / reward.
         n = self.num_envs
         self._length: list[int] = [0] * n  # plain ints: read on every step, no tensor ops
+        self._first_success: list[int] = [-1] * n  # staged index of each sub-env's first success (-1: none yet)
         self._cap = 0
         self._obs_buf = torch.zeros(n, 1, self.obs_dim)
         self._act_buf = torch.zeros(n, 0, self.act_dim)
@@ -105,6 +113,7 @@ class EpisodeCollector:
         self.episode_index[i] = k
         first = self._begin(i, k)
         self._length[i] = 0
+        self._first_success[i] = -1
         self._obs_buf[i, 0] = first
         self.obs[i] = first
 
@@ -129,6 +138,17 @@ class EpisodeCollector:
         reward = _host(reward, torch.float32).reshape(n)
         term = _host(terminated, torch.bool).reshape(n)
         trunc = _host(truncated, torch.bool).reshape(n)
+        if "success" not in info:  # both settings read it: at an episode's end, or at every step
+            from sacr2.config import ConfigError
+
+            setting = ("counts success at every step" if not self.end_on_success
+                       else "ends an episode at its success")
+            raise ConfigError(f"task.end_on_success={str(self.end_on_success).lower()} {setting}, and this "
+                              "task reports none (its step info has no 'success'): use a task that reports it")
+        success = None
+        if not self.end_on_success:
+            success = _host(info["success"], torch.bool).reshape(n)
+            term = torch.zeros_like(term)  # ManiSkill's ignore_terminations: only the time limit ends an episode
         ended = term | trunc
 
         lengths = self._length
@@ -139,23 +159,33 @@ class EpisodeCollector:
             self._rew_buf[i, t] = reward[i]
             self._obs_buf[i, t + 1] = next_obs[i]
             lengths[i] = t + 1
+        if success is not None:
+            for i in success.nonzero().flatten().tolist():
+                if self._first_success[i] < 0:
+                    self._first_success[i] = lengths[i] - 1
         self.obs = next_obs.clone()  # our own copy: sub-envs that restart overwrite their row
 
         if not ended.any():
             return []
         done = ended.nonzero().flatten().tolist()
-        success = _host(info["success"], torch.bool).reshape(n)
+        if success is None:
+            success = _host(info["success"], torch.bool).reshape(n)
         episodes = [self._finish(i, bool(term[i]), bool(trunc[i]), bool(success[i])) for i in done]
         for i in done:  # episode numbers are handed out in sub-env order
             self._start(i)
         return episodes
 
-    def _finish(self, i: int, term: bool, trunc: bool, success: bool) -> Episode:
+    def _finish(self, i: int, term: bool, trunc: bool, success_now: bool) -> Episode:
+        """``success_now``: solved after the last step (the end's own success)."""
         T = self._length[i]
+        first = self._first_success[i]
+        if self.end_on_success:  # the episode ended at its success, or never had one
+            first = T - 1 if success_now else -1
         return Episode(
             obs=self._obs_buf[i, :T].clone(), action=self._act_buf[i, :T].clone(),
             reward=self._rew_buf[i, :T].clone(), next_obs=self._obs_buf[i, 1 : T + 1].clone(),
-            terminated=term, truncated=trunc and not term, success=success,
+            terminated=term, truncated=trunc and not term, success=first >= 0,
+            first_success=first if first >= 0 else None, success_at_end=success_now,
         )
 
     # -- checkpoints at any step ---------------------------------------------------------------------
@@ -170,7 +200,7 @@ class EpisodeCollector:
             base = self.env.unwrapped
             state["staged"] = [
                 {"obs": self._obs_buf[i, : L + 1].clone(), "action": self._act_buf[i, :L].clone(),
-                 "reward": self._rew_buf[i, :L].clone()}
+                 "reward": self._rew_buf[i, :L].clone(), "first_success": self._first_success[i]}
                 for i, L in enumerate(self._length)
             ]
             state["obs"] = self.obs.clone()
@@ -198,6 +228,7 @@ class EpisodeCollector:
         self.episodes_started = int(state["episodes_started"])
         self.episode_index = [int(k) for k in state["episode_index"]]
         self._length = [0] * self.num_envs
+        self._first_success = [-1] * self.num_envs
         if not state["started"]:
             self.obs = None
             return []
@@ -209,6 +240,8 @@ class EpisodeCollector:
             self._obs_buf[i, : L + 1] = s["obs"]
             self._act_buf[i, :L] = s["action"]
             self._rew_buf[i, :L] = s["reward"]
+            # a checkpoint from before the key: in the paper's setting a staged step is never a success
+            self._first_success[i] = int(s.get("first_success", -1))
         self.obs = torch.as_tensor(state["obs"]).float().clone()
 
         if replay is None:
@@ -233,7 +266,7 @@ class EpisodeCollector:
             return False
         for t in range(self._length[i]):
             obs, reward, term, trunc, _ = step_one(self.env, i, self._act_buf[i, t])
-            if (term or trunc or reward != float(self._rew_buf[i, t])
+            if ((term and self.end_on_success) or trunc or reward != float(self._rew_buf[i, t])
                     or not torch.equal(torch.as_tensor(obs).float().cpu(), self._obs_buf[i, t + 1])):
                 return False
         return True

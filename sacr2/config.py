@@ -9,6 +9,7 @@ files define, or one of ``OPTIONAL_KEYS``.
 from __future__ import annotations
 
 import difflib
+import os
 from collections.abc import Collection, Iterator
 from typing import Any
 
@@ -83,6 +84,33 @@ def _check_box(low: Any, high: Any) -> None:
                           "expected two 3-vectors with low <= high")
 
 
+# What one sub-env's worker process holds on the CPU simulation (its private memory, measured on a
+# PickCube-v1 training run: ~200 MB each, ManiSkill and torch loaded), so that a count the machine
+# cannot hold is refused before any is started.
+WORKER_BYTES = 200 * 2**20
+
+
+def _available_memory() -> int:
+    return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+
+
+def _check_num_envs(task: DictConfig) -> None:
+    """The CPU simulation runs one process per sub-env: refuse more than the memory holds."""
+    n, sim = int(task.num_envs), str(task.get("sim_backend", "physx_cpu"))
+    if n <= 1 or sim not in ("physx_cpu", "cpu", "auto"):
+        return
+    if sim == "auto":
+        import torch
+
+        if torch.cuda.is_available():  # then auto is the GPU simulation, one process for all
+            return
+    limit = max(1, _available_memory() // WORKER_BYTES)
+    if n > limit:
+        raise ConfigError(f"task.num_envs={n} is invalid here: the CPU simulation runs one process per sub-env "
+                          f"(~{WORKER_BYTES // 2**20} MB each), and this machine's available memory "
+                          f"({_available_memory() / 2**30:.1f} GiB) holds at most {limit}")
+
+
 def _required(cfg: DictConfig, declared: Key) -> bool:
     if declared.optional:
         return False
@@ -118,6 +146,10 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         frac = cfg.buffer.demo_fraction
         if not UNIT.check(frac):
             raise ConfigError(f"buffer.demo_fraction={frac!r} is invalid: expected {UNIT.text} with buffer.kind=two")
+    if cfg.eval.every > 0 and cfg.eval.episodes == 0:
+        raise ConfigError(f"eval.episodes=0 is invalid with eval.every={cfg.eval.every}: expected a positive "
+                          "number of episodes (or eval.every=0 to switch evaluation off)")
+    _check_num_envs(cfg.task)
     if cfg.demo.get("source") == "planner" and cfg.task.id not in _planned_tasks():
         raise ConfigError(f"demo.source=planner: the motion planner plans demos for "
                           f"{', '.join(_planned_tasks())}, not task.id={cfg.task.id}; use demo=none, "

@@ -14,7 +14,8 @@ from sacr2.keys import KEYS, NEW
 
 # Keys added after runs were made, with the value that gives those runs' behaviour (each key's
 # ``older``, sacr2.keys): a config without one reads as if it had that value. Only where its parent
-# node exists (a config of demo=none has no demo.planner, and gets none).
+# node exists (a config of demo=none has no demo.planner, and gets none), or where the parent is a
+# top-level section added since (every config has every section: eval).
 ADDED: dict[str, Any] = {key: k.older for key, k in KEYS.items() if k.older is not NEW}
 # Keys split into several: each successor (a key whose ``was`` names the old one) takes the old
 # key's value (one hidden-layer list, then one for the actor and one for the critics).
@@ -33,7 +34,7 @@ def upgrade_flat(flat: Mapping[str, Any]) -> dict[str, Any]:
                 out.setdefault(key, value)
     for key, value in ADDED.items():
         parent = key.rsplit(".", 1)[0] + "." if "." in key else ""   # "": the root, always there
-        if key not in out and any(k.startswith(parent) for k in out):
+        if key not in out and (key.count(".") == 1 or any(k.startswith(parent) for k in out)):
             out[key] = value
     return out
 

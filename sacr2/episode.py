@@ -5,7 +5,7 @@ transitions with n-step targets (their fields: sacr2.transition) -> replay buffe
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from torch import Tensor
@@ -25,8 +25,13 @@ class Episode:
     next_obs: Tensor  # [T, O] float32
     terminated: bool  # the last step reached a terminal state (success): no bootstrap past it
     truncated: bool  # the last step hit the time limit: bootstrap through it
-    success: bool
+    success: bool  # success at any step (ManiSkill's success_once); in the paper's setting, at the last
     is_demo: bool = False
+    # The index of the first transition after which the task was solved, None if never: the
+    # success SACR2's relabelling and the success-length panel measure from. With
+    # task.end_on_success (the paper's setting) it is the last transition of every success.
+    first_success: int | None = None
+    success_at_end: bool | None = None  # solved after the last transition (ManiSkill's success_at_end); None: = success
     # Where the episode came from, so it can be replayed or reset to (demos only).
     seed: int | None = None
     env_states: dict[str, Any] | None = field(default=None, repr=False)  # ManiSkill state dicts, [T+1, ...]
@@ -36,6 +41,10 @@ class Episode:
         if not (self.action.shape[0] == self.reward.shape[0] == self.next_obs.shape[0] == t):
             raise ValueError(f"episode arrays disagree on length: obs {t}, action {self.action.shape[0]}, "
                              f"reward {self.reward.shape[0]}, next_obs {self.next_obs.shape[0]}")
+        if self.success and self.first_success is None:  # an episode that ends at its first success
+            self.first_success = t - 1
+        if self.success_at_end is None:
+            self.success_at_end = self.success
 
     def __len__(self) -> int:
         return self.obs.shape[0]
@@ -47,6 +56,14 @@ class Episode:
     @property
     def act_dim(self) -> int:
         return self.action.shape[1]
+
+
+def as_continuing(episode: Episode) -> Episode:
+    """The episode as ManiSkill's setting stores it (``task.end_on_success=false``): no step is
+    terminal, so its targets bootstrap through the end (a demo that ends at its success, too)."""
+    if not episode.terminated:
+        return episode
+    return replace(episode, terminated=False, truncated=True)
 
 
 def mean_length(episodes: list[Episode]) -> float:

@@ -154,7 +154,7 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
     try:
         for i in range(options["episodes"]):
             r = rollout(env, agent, reset_seed(options["seed"], i), int(cfg.task.max_episode_steps),
-                        options["device"], render=rec is not None)
+                        options["device"], render=rec is not None, end_on_success=bool(cfg.task.end_on_success))
             if rec is not None:
                 _record(rec, i, r, counters)
             r.frames.clear()  # recorded: 100 episodes of frames would be ~1 GB in memory

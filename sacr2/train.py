@@ -25,7 +25,9 @@ from sacr2.allocator import keep_freed_memory
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import DemoFileError, obtain_demos
 from sacr2.envs import make_env, obs_act_dims
-from sacr2.episode import Episode
+from sacr2.episode import Episode, as_continuing
+from sacr2.evaluation import COLUMNS as EVAL_COLUMNS
+from sacr2.evaluation import Evaluator
 from sacr2.keys import AGENT_FIELDS, KEYS
 from sacr2.log.checkpoint import save_atomic
 from sacr2.log.metrics import MetricsCSV, RollingRate
@@ -39,6 +41,7 @@ from sacr2.seeding import derive_seed, seed_everything
 log = logging.getLogger("sacr2")
 
 CHECKPOINT = "checkpoint.pt"
+EVAL_CSV = "eval.csv"
 
 
 class Preempted(Exception):
@@ -80,6 +83,9 @@ class Counters:
     demos_loaded: bool = False
     finished: bool = False
     owed_updates: int = 0  # updates due by the last env step that the budget cut off (an extension does them first)
+    evaluations: int = 0  # rows of eval.csv
+    eval_due: int = 0  # multiples of eval.every env steps evaluated so far
+    eval_step: int = -1  # env steps at the last evaluation
 
 
 class Trainer:
@@ -109,6 +115,9 @@ class Trainer:
         self.gamma, self.nstep_n = float(algo.gamma), int(algo.nstep.n)
 
         self.demos: list[Episode] = obtain_demos(cfg.demo, cfg.task)
+        self.end_on_success = bool(cfg.task.end_on_success)
+        if not self.end_on_success:  # ManiSkill's setting: no step is terminal, the demos' last neither
+            self.demos = [as_continuing(d) for d in self.demos]
         self.env = make_env(cfg.task)
         self.obs_dim, self.act_dim = obs_act_dims(self.env)
         self._check_demos()
@@ -129,6 +138,7 @@ class Trainer:
         self.collector = EpisodeCollector(
             self.env, lambda k: derive_seed(cfg.seed, "episode", k),
             self._start_from_demo if (self.demos and algo.reset_to_demo > 0) else None,
+            end_on_success=self.end_on_success,
         )
         self.count = Counters()
         self.success_rate = RollingRate(cfg.train.success_window)
@@ -142,6 +152,10 @@ class Trainer:
                      self.count.updates, self.count.env_steps, self.count.episodes)
         # On resume, rows after the checkpoint are dropped: the continuation writes them again.
         self.metrics = MetricsCSV(self.run_dir / "metrics.csv", keep_rows=self.count.episodes if resume else None)
+        self.eval_every = int(cfg.eval.every)
+        self.evaluator = Evaluator(cfg.task, cfg.eval.episodes, cfg.seed, cfg.device) if self.eval_every else None
+        self.eval_csv = (MetricsCSV(self.run_dir / EVAL_CSV, keep_rows=self.count.evaluations if resume else None,
+                                    columns=EVAL_COLUMNS) if self.eval_every else None)
         self.rec = Recording(self.run_dir / "run.rrd", self.run_dir.name, spawn=cfg.logger.spawn, append=resume)
         self.rec.stream.log("config", _config_doc(cfg), static=True)
         self._eval_env = None
@@ -198,6 +212,19 @@ class Trainer:
             relabelled = self._store(episode)
             self._top_up_demos()
             self._log_episode(episode, relabelled)
+        if self.eval_every and self.env_steps // self.eval_every > self.count.eval_due:
+            self.count.eval_due = self.env_steps // self.eval_every
+            self.evaluate()
+
+    def evaluate(self) -> None:
+        """One evaluation (sacr2.evaluation): a row of eval.csv, eval/* scalars, its cost in train.log."""
+        result = self.evaluator(self.agent)
+        self.count.evaluations += 1
+        self.count.eval_step = self.env_steps
+        self.eval_csv.write(result.row(self.env_steps, self.count.updates))
+        self.rec.scalars(result.scalars(), self.env_steps, self.count.updates)
+        log.info("evaluation at %d env steps: success_once %.2f, success_at_end %.2f over %d episodes (%.1f s)",
+                 self.env_steps, result.success_once, result.success_at_end, result.episodes, result.seconds)
 
     def _maybe_checkpoint(self) -> None:
         """Checkpoints are taken between loop iterations: the loop's position follows from the
@@ -236,6 +263,8 @@ class Trainer:
             "episode": self.count.episodes, "env_step": self.count.env_steps, "update": self.count.updates,
             "success": episode.success, "return": float(episode.reward.sum()), "length": len(episode),
             "success_rate": rate, "demo_transitions": self.replay.demo_count, "relabelled": relabelled,
+            "success_at_end": episode.success_at_end,
+            "success_step": episode.first_success + 1 if episode.success else None,
         }
         self.metrics.write(row)
         self.rec.scalars({"train/success_rate": rate, "train/success": float(episode.success),
@@ -275,7 +304,8 @@ class Trainer:
             self._eval_env = make_env(self.cfg.task, render=True, num_envs=1)
         env = self._eval_env
         ep = rollout(env, self.agent, derive_seed(self.cfg.seed, "rollout", self.count.episodes),
-                     int(self.cfg.task.max_episode_steps), self.device, render=True)
+                     int(self.cfg.task.max_episode_steps), self.device, render=True,
+                     end_on_success=self.end_on_success)
         self.rec.rollout(ep.frames, ep.tcp, ep.points, ep.qpos, ep.success, self.env_steps, self.count.updates)
 
     # -- checkpoints -----------------------------------------------------------------------------
@@ -327,6 +357,8 @@ class Trainer:
         try:
             self._run_phases(bar)
             count.finished = True
+            if self.eval_every and self.env_steps != count.eval_step:
+                self.evaluate()  # the final policy, as ManiSkill evaluates at the end too
             self.save_checkpoint()
             if cfg.logger.rollout_every:
                 self.log_rollout()
@@ -380,6 +412,10 @@ class Trainer:
 
     def close(self) -> None:
         self.metrics.close()
+        if self.eval_csv is not None:
+            self.eval_csv.close()
+        if self.evaluator is not None:
+            self.evaluator.close()
         self.rec.close()
         self.env.close()
         if self._eval_env is not None:

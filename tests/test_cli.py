@@ -43,7 +43,7 @@ def test_smoke_run_writes_metrics_checkpoint_and_config(smoke_run):
     rows = read_rows(smoke_run / "metrics.csv")
     assert len(rows) >= 5
     assert list(rows[0]) == ["episode", "env_step", "update", "success", "return", "length", "success_rate",
-                             "demo_transitions", "relabelled"]
+                             "demo_transitions", "relabelled", "success_at_end", "success_step"]
     steps = [int(r["env_step"]) for r in rows]
     lengths = [int(r["length"]) for r in rows]
     # env_step is the running total of episode lengths; episodes are at most 100 steps

@@ -8,6 +8,9 @@ reward_mode: sparse         # ManiSkill's sparse mode is +1 on success; success_
 max_episode_steps: 50       # ManiSkill's registered horizon for PickCube-v1
 success_reward: 100.0       # paper sec. 5: "+100 if the robot reaches the ball and 0 otherwise", kept for this task
 num_envs: 1
+end_on_success: true        # the paper's setting: an episode ends at its first success (sec. 5). false: ManiSkill's
+                            # (CPUGymWrapper(ignore_terminations=True)): every episode runs its time limit,
+                            # reward at each solved step, nothing terminal (docs/learners.md)
 sim_backend: physx_cpu
 render_size: 256            # human-view camera for logged rollouts (ManiSkill's default is 512)
 # The motion-planned grasp demos (demo=planner; tasks/pick_demo.py): top-down, matched to the cube's yaw.

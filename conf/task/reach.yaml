@@ -9,5 +9,8 @@ target_radius: 0.05         # ball radius (m); smaller makes the task harder
 target_low: [-0.1, -0.3, 0.1]
 target_high: [0.3, 0.3, 0.5]
 num_envs: 1
+end_on_success: true        # the paper's setting: an episode ends at its first success (sec. 5). false: ManiSkill's
+                            # (CPUGymWrapper(ignore_terminations=True)): every episode runs its time limit,
+                            # reward at each solved step, nothing terminal (docs/learners.md)
 sim_backend: physx_cpu
 render_size: 256            # human-view camera for logged rollouts

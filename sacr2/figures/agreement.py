@@ -61,7 +61,7 @@ def _metrics(folder: Path) -> pd.DataFrame:
     if path is None:
         raise FiguresError(f"{folder}: no {' or '.join(METRICS_FILES)}")
     df = read_metrics(path)
-    return df[[c for c in KEPT_COLUMNS if c in df.columns]].astype("int64")
+    return df[[c for c in KEPT_COLUMNS if c in df.columns]].astype("Int64")
 
 
 def _scalars(folder: Path) -> pd.DataFrame | None:

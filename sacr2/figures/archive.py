@@ -7,7 +7,8 @@ need only the episode outcomes and the resolved config. ``archive_runs`` writes,
 - ``metrics.csv.xz`` (episode, env_step, success, length);
 - ``.hydra/`` (config and overrides) and ``provenance.yaml`` (the commit that produced it);
 - ``wall_time.yaml``, its training time, from its log (:mod:`.wall_time`);
-- ``scalars.csv.xz``, from the run's recording: the critics' values and the entropy (:mod:`.scalars`).
+- ``scalars.csv.xz``, from the run's recording: the critics' values and the entropy (:mod:`.scalars`);
+- ``eval.csv``, the run's evaluations (``eval.every``; sacr2.evaluation), as it is: a few dozen rows.
 
 A record is itself a run folder for :func:`sacr2.figures.runs.load_runs`, a few tens of kB, so that
 seeds run on different machines or days can be drawn together (``python -m sacr2.figures
@@ -23,12 +24,14 @@ from typing import Sequence
 from sacr2.log.provenance import PROVENANCE
 from sacr2.log.run_folder import RUN_LOG
 
-from .runs import CONFIG, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
+from .runs import CONFIG, EVALUATIONS, OVERRIDES, REQUIRED_COLUMNS, FiguresError, Run, is_run_dir, load_run, run_identity
 from .wall_time import RECORD as WALL_TIME
 from .wall_time import record_text as wall_time_text
 
 ARCHIVED = "metrics.csv.xz"     # xz: a third of gzip's size on these columns; pandas reads both
-KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length")    # length: for the summary's final episode length
+# length: for the summary's final episode length; success_at_end and success_step: for runs with
+# task.end_on_success=false, whose success is success_once and whose length is the time limit
+KEPT_COLUMNS = (*REQUIRED_COLUMNS, "length", "success_at_end", "success_step")
 
 
 def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
@@ -59,11 +62,12 @@ def archive_runs(runs: Sequence[Run], dest: str | Path) -> list[Path]:
         folder = dest / run.path.name
         (folder / CONFIG.parent).mkdir(parents=True, exist_ok=True)
         # SCALARS: a record archived again has its scalars but no recording to draw them from
-        for part in (CONFIG, OVERRIDES, Path(PROVENANCE), Path(SCALARS), Path(WALL_TIME)):
+        for part in (CONFIG, OVERRIDES, Path(PROVENANCE), Path(SCALARS), Path(WALL_TIME), Path(EVALUATIONS)):
             if (run.path / part).is_file() and (run.path / part).resolve() != (folder / part).resolve():
                 shutil.copyfile(run.path / part, folder / part)
         kept = [c for c in KEPT_COLUMNS if c in run.metrics]
-        _write_xz(folder / ARCHIVED, run.metrics[kept].astype("int64").to_csv(index=False))
+        # Int64: success_step is empty where an episode failed
+        _write_xz(folder / ARCHIVED, run.metrics[kept].astype("Int64").to_csv(index=False))
         scalars = scalars_text(run.path)
         if scalars is not None:
             _write_xz(folder / SCALARS, scalars)

@@ -19,9 +19,13 @@ from .runs import Run, Variant
 
 
 def _lengths(run: Run) -> np.ndarray | None:
-    if "length" not in run.metrics:
-        return None
-    return run.metrics["length"].to_numpy(dtype=float)
+    """Steps to each episode's success: ``success_step``, which with task.end_on_success=false
+    (ManiSkill's setting, every episode runs to its limit) is not the length; a record without the
+    column ended its episodes at their success, so its length is that step."""
+    for column in ("success_step", "length"):
+        if column in run.metrics:
+            return run.metrics[column].to_numpy(dtype=float)
+    return None
 
 
 def final_success_length(run: Run, window: int = 100) -> float:

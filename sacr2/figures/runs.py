@@ -29,6 +29,7 @@ METRICS_FILES = (METRICS, METRICS + ".xz")    # a live run's, then a result reco
 CONFIG = Path(".hydra") / "config.yaml"
 OVERRIDES = Path(".hydra") / "overrides.yaml"
 REQUIRED_COLUMNS = ("episode", "env_step", "success")
+EVALUATIONS = "eval.csv"    # the run's evaluations (eval.every; sacr2.evaluation), a record's too
 
 # Config keys (dotted, or a prefix ending in ".") that do not define an experiment: one list for the
 # figures and the run folders (sacr2.log.run_folder, where the comments say why).
@@ -73,6 +74,18 @@ class Run:
     @property
     def success(self) -> np.ndarray:
         return self.metrics["success"].to_numpy(dtype=float)
+
+    @functools.cached_property
+    def evaluations(self) -> pd.DataFrame | None:
+        """eval.csv (env_step, update, episodes, success_once, success_at_end, return, length), or
+        None for a run made without evaluation."""
+        path = self.path / EVALUATIONS
+        if not path.is_file():
+            return None
+        try:
+            return pd.read_csv(path)
+        except Exception as e:  # noqa: BLE001 - pandas raises several types
+            raise FiguresError(f"{path}: malformed {EVALUATIONS} ({type(e).__name__})")
 
     @property
     def env_step(self) -> np.ndarray:

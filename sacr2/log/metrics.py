@@ -10,8 +10,11 @@ import os
 from collections import deque
 from pathlib import Path
 
+# success: at any step (ManiSkill's success_once); success_at_end: after the last step; success_step:
+# the steps to the first success, empty for a failure. In the paper's setting (task.end_on_success)
+# an episode ends at its success, so success_at_end = success and success_step = length there.
 COLUMNS = ["episode", "env_step", "update", "success", "return", "length", "success_rate",
-           "demo_transitions", "relabelled"]
+           "demo_transitions", "relabelled", "success_at_end", "success_step"]
 
 
 class RollingRate:
@@ -32,15 +35,17 @@ class RollingRate:
 
 
 class MetricsCSV:
-    """Appends rows and flushes each one, so a killed run keeps its curve up to the last episode."""
+    """Appends rows and flushes each one, so a killed run keeps its curve up to the last episode.
+    ``columns``: metrics.csv's by default; eval.csv's (sacr2.evaluation) for the evaluations."""
 
-    def __init__(self, path: Path, keep_rows: int | None = None) -> None:
+    def __init__(self, path: Path, keep_rows: int | None = None, columns: list[str] = COLUMNS) -> None:
         self.path = Path(path)
+        self.columns = list(columns)
         if keep_rows is not None and self.path.exists():
             self._truncate(keep_rows)
         new = not self.path.exists() or self.path.stat().st_size == 0
         self._file = open(self.path, "a", newline="")
-        self._writer = csv.DictWriter(self._file, fieldnames=COLUMNS, lineterminator="\n")
+        self._writer = csv.DictWriter(self._file, fieldnames=self.columns, lineterminator="\n")
         if new:
             self._writer.writeheader()
             self._file.flush()
@@ -54,7 +59,7 @@ class MetricsCSV:
 
     def write(self, row: dict) -> None:
         try:
-            self._writer.writerow({k: _fmt(row[k]) for k in COLUMNS})
+            self._writer.writerow({k: _fmt(row[k]) for k in self.columns})
             self._file.flush()
         except OSError as err:
             raise OSError(err.errno, f"{self.path}: could not append a row ({err.strerror})") from None

@@ -34,10 +34,11 @@ RUN_LOG = "train.log"
 LOG_FORMAT = "[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"
 
 # Config keys (dotted, or a prefix ending in ".") that cannot change a run's metrics.csv: where it
-# was launched from, what was logged and how often, the checkpoint cadence, and the preset's name
+# was launched from, what was logged and how often, the evaluations (an env and seeds of their own,
+# sacr2.evaluation), the checkpoint cadence, and the preset's name
 # (a label: algo=sac_demo with L_n and L_BC spelled out is algo=sac_demo_star, and their runs of
 # one seed write the same metrics.csv, byte for byte).
-RUN_IGNORED_KEYS = ("resume", "algo.name", "logger.", "hydra.", "train.checkpoint_every", "train.log_every")
+RUN_IGNORED_KEYS = ("resume", "algo.name", "logger.", "eval.", "hydra.", "train.checkpoint_every", "train.log_every")
 # ... and the keys that do not define an experiment (a *variant*, sacr2.figures.runs): the seed, how
 # it was run (device, threads, denormals, the update compiled or eager: the same mathematics, with
 # other float rounding) and the smoothing of the success_rate column.

@@ -6,10 +6,15 @@ For transition t of an episode of T, with m = min(n, T - t) steps to the window'
     nstep_return[t]   = sum_{k<m} gamma^k r[t+k]
     nstep_obs[t]      = next_obs[t+m-1]                     (the observation m steps ahead)
     nstep_discount[t] = gamma^m * (1 - terminal within t..t+m-1)
-    mc_return[t]      = sum_{k<T-t} gamma^k r[t+k] when the episode ended terminal, else -inf
+    mc_return[t]      = sum_{k<T-t} gamma^k r[t+k] when the episode ended terminal or succeeded, else -inf
 Only the last step can be terminal: past a terminal state there is nothing to bootstrap from; a
 time-limit truncation is not terminal, so targets bootstrap through it (Pardo et al. 2018). An
 episode shorter than n, or the tail of any episode, simply has m < n.
+
+With ``task.end_on_success=false`` (ManiSkill's setting) nothing is terminal: the n-step window
+runs across the success step, and a success is cut by the time limit, not ended. Its observed
+return to go is then a lower bound of the return (the steps past the limit pay a sparse reward,
+>= 0), which is all the value floor needs of ``mc_return``.
 """
 from __future__ import annotations
 
@@ -38,10 +43,11 @@ def episode_transitions(episode: Episode, rewards: Tensor, gamma: float, n: int)
     nstep_return = torch.zeros(t_len, device=device)
     for k in range(n):
         nstep_return += gamma ** k * padded[k:k + t_len]
-    # The whole discounted return to go, known only when the episode ended in a terminal state (a
-    # truncated episode's return depends on steps never taken): G_t = gamma^-t sum_{k>=t} gamma^k r_k,
-    # in float64 so that gamma^t keeps its precision however long the episode.
-    if episode.terminated:
+    # The discounted return to go G_t = gamma^-t sum_{k>=t} gamma^k r_k, in float64 so that gamma^t
+    # keeps its precision however long the episode: the return itself when the episode ended in a
+    # terminal state; a lower bound of it for a success the time limit cut (the steps never taken
+    # pay >= 0); unknown for a failure the time limit cut.
+    if episode.terminated or episode.success:
         scale = torch.pow(torch.tensor(gamma, dtype=torch.float64, device=device), t.to(torch.float64))
         to_go = (rewards.double() * scale).flip(0).cumsum(0).flip(0)
         mc_return = (to_go / scale).to(torch.float32)

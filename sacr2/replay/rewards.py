@@ -34,10 +34,13 @@ def sqil_rewards(episode: Episode) -> Tensor:
 def sacr2_rewards(episode: Episode, bonus: float, horizon: int, relabel: bool = True) -> Tensor:
     """SACR2's rewards (paper sec. 4, Algorithm 1), with N = ``horizon`` and b = ``bonus``.
 
-    Positions, for an episode of T transitions 0..T-1 whose final transition is T-1:
+    Positions, for an episode of T transitions 0..T-1 whose success came after transition
+    S = ``episode.first_success`` (S = T-1 where an episode ends at its success, the paper's setting):
       demo:                       0..T-2 get b, T-1 keeps the environment reward
-      successful agent episode:   max(0, T-N)..T-2 get b (the last N-1 non-final transitions; all
-                                  non-final ones when T < N), the rest keep the environment reward
+      successful agent episode:   max(0, S+1-N)..S-1 get b (the last N-1 transitions before the
+                                  success; all of them when S+1 < N), the rest keep the
+                                  environment reward (with task.end_on_success=false, the
+                                  transitions after S keep it too: R at each solved step)
       failed agent episode, or relabel=False: unchanged
     """
     if horizon < 2:
@@ -48,8 +51,10 @@ def sacr2_rewards(episode: Episode, bonus: float, horizon: int, relabel: bool = 
         # Algorithm 1, line 2: "set reward r = b for all non-final transitions" of the demos
         r[: t - 1] = bonus
     elif relabel and episode.success:
-        # Algorithm 1, "if episode is successful: set r = b for the last N-1 non-final transitions"
-        r[max(0, t - horizon): t - 1] = bonus
+        # Algorithm 1, "if episode is successful: set r = b for the last N-1 non-final transitions",
+        # the final one being the success
+        end = episode.first_success + 1
+        r[max(0, end - horizon): end - 1] = bonus
     return r
 
 

@@ -1,0 +1,102 @@
+"""Evaluation during training (eval.every, eval.episodes; sacr2.evaluation) through the real CLI:
+training's numbers do not move, each evaluation is a row of eval.csv and scalars in run.rrd (read
+back with Rerun's reader), and ManiSkill's setting (task.end_on_success=false) writes episodes that
+run to their limit. Bad input stops in one line naming the key."""
+import csv
+
+import pytest
+
+from sacr2.figures.runs import load_run
+from sacr2.figures.scalars import read_scalars
+from sacr2.log.metrics import COLUMNS
+from test_cli import ROOT, read_rows, run_cli
+
+SMOKE = ("budget=smoke", "logger.rollout_every=0")
+EVERY, EPISODES = 150, 2
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("eval")
+    made = {}
+    for name, extra in {"off": [], "on": [f"eval.every={EVERY}", f"eval.episodes={EPISODES}"],
+                        "maniskill": ["task.end_on_success=false", f"eval.every={EVERY}", f"eval.episodes={EPISODES}"]}.items():
+        proc = run_cli(*SMOKE, *extra, f"hydra.run.dir={out / name}", cwd=ROOT)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        made[name] = out / name
+    return made
+
+
+def test_training_is_byte_identical_with_evaluation_on_and_off(runs):
+    assert (runs["on"] / "metrics.csv").read_bytes() == (runs["off"] / "metrics.csv").read_bytes()
+    assert not (runs["off"] / "eval.csv").exists()
+
+
+def test_each_evaluation_is_a_row_and_a_scalar(runs):
+    rows = read_rows(runs["on"] / "eval.csv")
+    assert list(rows[0]) == ["env_step", "update", "episodes", "success_once", "success_at_end", "return", "length"]
+    steps = [int(r["env_step"]) for r in rows]
+    final = int(read_rows(runs["on"] / "metrics.csv")[-1]["env_step"])
+    # one at the first step past each multiple of eval.every, and one of the final policy
+    assert [s // EVERY for s in steps[:-1]] == list(range(1, len(steps)))
+    assert steps[-1] >= final and len(steps) >= 3
+    for r in rows:
+        assert int(r["episodes"]) == EPISODES
+        assert float(r["success_once"]) == float(r["success_at_end"])  # the paper's setting: a success ends it
+        assert 1 <= float(r["length"]) <= 100
+        assert float(r["return"]) == pytest.approx(100.0 * float(r["success_once"]))
+    scalars = read_scalars(runs["on"] / "run.rrd", ["eval/success_once", "eval/length"])
+    recorded = scalars["eval/length"]
+    assert len(recorded) == len(rows)
+    assert recorded.iloc[:, -1].tolist() == pytest.approx([float(r["length"]) for r in rows])
+    log = (runs["on"] / "train.log").read_text()
+    assert log.count("evaluation at ") == len(rows)
+
+
+def test_maniskill_setting_runs_every_episode_to_its_limit(runs):
+    rows = read_rows(runs["maniskill"] / "metrics.csv")
+    assert list(rows[0]) == COLUMNS
+    for r in rows:
+        assert int(r["length"]) == 100  # the reach's limit: success ends nothing
+        success, step = int(r["success"]), r["success_step"]
+        assert (step != "") == bool(success)
+        if success:
+            assert 1 <= int(step) <= 100 and float(r["return"]) >= 100.0
+        else:
+            assert float(r["return"]) == 0.0 and r["success_at_end"] == "0"
+    ev = read_rows(runs["maniskill"] / "eval.csv")
+    assert all(float(r["length"]) == 100.0 for r in ev)
+    assert all(float(r["success_at_end"]) <= float(r["success_once"]) for r in ev)
+    run = load_run(runs["maniskill"])  # the figures read the evaluations beside the episodes
+    assert run.evaluations is not None and len(run.evaluations) == len(ev)
+
+
+def test_a_default_run_records_success_at_end_and_success_step(runs):
+    for r in read_rows(runs["off"] / "metrics.csv"):
+        assert r["success_at_end"] == r["success"]
+        assert r["success_step"] == (r["length"] if r["success"] == "1" else "")
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["eval.every=100", "eval.episodes=0"], "eval.episodes=0 is invalid with eval.every=100"),
+    (["eval.every=-5"], "eval.every=-5 is invalid"),
+    (["task.num_envs=100000"], "task.num_envs=100000 is invalid here"),
+])
+def test_bad_evaluation_or_env_count_is_one_line(args, needle, tmp_path):
+    proc = run_cli(*args, "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT, timeout=120)
+    assert proc.returncode == 2 and needle in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert not (tmp_path / "run" / "metrics.csv").exists()  # stopped before any work
+
+
+def test_maniskill_setting_on_a_task_without_success_is_one_line(tmp_path):
+    """ManiSkill's Empty-v1 reports no success (its evaluate() is empty)."""
+    proc = run_cli("task=pick", "task.id=Empty-v1", "task.reward_mode=none", "demo=none", "algo=sac",
+                   "budget=smoke", "task.end_on_success=false", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT,
+                   timeout=180)
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("error: task.end_on_success=false") and "reports none" in last
+    assert "Traceback" not in proc.stderr
+    with open(tmp_path / "run" / "metrics.csv") as f:  # what was written stays readable
+        assert next(csv.reader(f)) == COLUMNS
