@@ -2,6 +2,7 @@
 import csv
 
 import pytest
+import torch
 
 from test_cli import ROOT, run_cli
 
@@ -19,6 +20,12 @@ def test_two_job_sweep(launcher, tmp_path):
     assert [r.name for r in runs] == ["0_sac_s0", "1_sac_s1"]
     first = [list(csv.DictReader(open(r / "metrics.csv"))) for r in runs]
     assert all(rows for rows in first)
-    # two seeds, two different streams of targets: the runs are not copies of each other
-    assert (runs[0] / "metrics.csv").read_bytes() != (runs[1] / "metrics.csv").read_bytes() or \
-        (runs[0] / "checkpoint.pt").read_bytes() != (runs[1] / "checkpoint.pt").read_bytes()
+    # each job ran its own seed to the end of its budget ...
+    states = [torch.load(r / "checkpoint.pt", weights_only=False) for r in runs]
+    for seed, state in enumerate(states):
+        assert state["config"]["seed"] == seed and state["counters"]["finished"]
+        assert state["counters"]["online_updates"] == 40
+    # ... and two seeds are two different runs: each parameter of the agent differs between them
+    for name, value in states[0]["agent"].items():
+        assert value.numel() == 1 or not torch.equal(value, states[1]["agent"][name]), name
+    assert not torch.equal(states[0]["rng"]["torch"], states[1]["rng"]["torch"])
