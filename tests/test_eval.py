@@ -3,6 +3,7 @@ training's numbers do not move, each evaluation is a row of eval.csv and scalars
 back with Rerun's reader), and ManiSkill's setting (task.end_on_success=false) writes episodes that
 run to their limit. Bad input stops in one line naming the key."""
 import csv
+import math
 
 import pytest
 
@@ -100,3 +101,41 @@ def test_maniskill_setting_on_a_task_without_success_is_one_line(tmp_path):
     assert "Traceback" not in proc.stderr
     with open(tmp_path / "run" / "metrics.csv") as f:  # what was written stays readable
         assert next(csv.reader(f)) == COLUMNS
+
+
+# -- the figures' eval columns and curves, on hand-made records -----------------------------------
+def _with_evals(folder, rows):
+    with open(folder / "eval.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["env_step", "update", "episodes", "success_once", "success_at_end", "return", "length"])
+        for step, once in rows:
+            w.writerow([step, step // 2, 50, once, once, once, 50])
+    return folder
+
+
+def test_learners_table_and_eval_curve_read_the_evaluations(tmp_path):
+    from sacr2.figures.curves import variant_eval_curve
+    from sacr2.figures.learners import learners_table
+    from sacr2.figures.runs import group_runs, load_runs
+    from test_figures import write_run
+
+    ev = {0: [(10000, 0.2), (20000, 0.92), (30000, 0.96)], 1: [(10000, 0.5), (20000, 0.8), (30000, 0.9)]}
+    for seed, rows in ev.items():
+        _with_evals(write_run(tmp_path / "a" / f"s{seed}", ["algo=sac", f"seed={seed}"], [0] * 200 + [1] * 200), rows)
+    write_run(tmp_path / "b" / "s0", ["algo=sacr2", "seed=0"], [1] * 400)  # no evaluations
+    (a,) = group_runs(load_runs([tmp_path / "a"]))
+    (b,) = group_runs(load_runs([tmp_path / "b"]))
+    table = learners_table([("a", a), ("b", b)], reference="b", reps=200).set_index("learner")
+    # first evaluation at >= 0.9: 20000 (seed 0), 30000 (seed 1); the last ones: 0.96 and 0.9
+    assert table.loc["a", "eval_steps_to_90_mean"] == pytest.approx(25000.0)
+    assert table.loc["a", "eval_steps_to_90_se"] == pytest.approx(5000.0)
+    assert table.loc["a", "eval_final_mean"] == pytest.approx(0.93)
+    assert table.loc["b", "eval_n"] == 0 and math.isnan(table.loc["b", "eval_final_mean"])
+    # sac's schedule: 1000 random steps, then an update every 2 env steps
+    steps = table.loc["a", "steps_to_90_mean"]
+    assert table.loc["a", "updates_to_90_mean"] == pytest.approx((steps - 1000) / 2, abs=1)
+
+    curve = variant_eval_curve(a, points=7)  # grid 0, 5000, ..., 30000
+    assert curve.grid.tolist() == [0, 5000, 10000, 15000, 20000, 25000, 30000]
+    # each evaluation's rate holds until the next; the mean over the two seeds
+    assert curve.mean.tolist() == pytest.approx([0, 0, 0.35, 0.35, 0.86, 0.86, 0.93])

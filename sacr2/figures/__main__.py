@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from .curves import plot_panels, variant_curve
+from .curves import plot_panels, variant_curve, variant_eval_curve
 from .runs import FiguresError, common_overrides, group_runs, load_runs
 from .summary import write_tables
 
@@ -39,6 +39,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                          "pretrain_ceiling (docs/results.md, fig. 2), pick (+experiment=pick, the pick task), or rlpd "
                          "(which learner to use with demos, on both tasks, with a learners table per task). "
                          "Each writes NAME.png and NAME_summary/_aggregate")
+    ap.add_argument("--eval", action="store_true",
+                    help="draw the evaluations' success_once (eval.csv, runs made with eval.every) instead of "
+                         "the rolling training success")
     ap.add_argument("--archive", default=None, metavar="DIR",
                     help="also write each run's result record (episode outcomes and config, a few tens of kB, "
                          "to commit) to DIR/<run folder name>/; records are run folders for this command")
@@ -81,8 +84,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                     undrawn.append(name)
         else:
             title = args.title or " ".join(common_overrides(variants)) or None
-            curves = [variant_curve(v, args.window, args.points) for v in variants]
-            written.append(plot_panels([(title or "", curves)], out / f"{args.name}.png", window=args.window))
+            if args.eval:
+                curves = [variant_eval_curve(v, args.points) for v in variants]
+            else:
+                curves = [variant_curve(v, args.window, args.points) for v in variants]
+            written.append(plot_panels([(title or "", curves)], out / f"{args.name}.png", window=args.window,
+                                       kinds=["eval" if args.eval else "success"]))
             written += write_tables(variants, out, args.name, args.window, args.threshold, title, args.reps).values()
         if args.archive:
             from .archive import archive_runs

@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 
 from sacr2.schedule import schedule_of, updates_at
 
-from .runs import Run, Variant
+from .runs import FiguresError, Run, Variant
 
 
 def rolling_success(success: Sequence[float], window: int = 100, min_periods: int = 1) -> np.ndarray:
@@ -91,6 +91,24 @@ def variant_curve(variant: Variant, window: int = 100, points: int = 200,
     return Curve(label or variant.label, grid, mean, se, m)
 
 
+def variant_eval_curve(variant: Variant, points: int = 200, label: str | None = None) -> Curve:
+    """The evaluations' success_once (eval.csv; sacr2.evaluation) against env steps, each seed's
+    rate held from one evaluation to the next, from (0, 0) to the earliest last evaluation."""
+    evs = [r.evaluations for r in variant.runs]
+    if any(ev is None or not len(ev) for ev in evs):
+        raise FiguresError(f"{variant.label}: --eval needs every seed's evaluations (eval.csv; run with eval.every)")
+    grid = np.linspace(0.0, min(float(ev["env_step"].iloc[-1]) for ev in evs), max(int(points), 2))
+    m = np.vstack([_held(np.r_[0.0, ev["env_step"].to_numpy(float)], np.r_[0.0, ev["success_once"].to_numpy(float)], grid)
+                   for ev in evs])
+    mean, se = mean_se(m)
+    return Curve(label or variant.label, grid, mean, se, m)
+
+
+def _held(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """y of the last x at or before each grid point (an evaluation holds until the next)."""
+    return y[np.searchsorted(x, grid, side="right") - 1]
+
+
 def variant_updates_curve(variant: Variant, window: int = 100, points: int = 200, label: str | None = None) -> Curve:
     """The success curve against gradient updates: the env-step grid read through the variant's
     schedule (:func:`sacr2.schedule.updates_at`; its seeds share it, as they share the config)."""
@@ -104,7 +122,8 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
                 title: str | None = None, ncols: int | None = None, panel_size=(6.0, 4.0),
                 kinds: Sequence[str] | None = None) -> Path:
     """One axes per ``(title, curves)``: each curve's mean over seeds with a band of +- one s.e.
-    ``kinds[i]`` is ``"success"`` (the default: rolling success rate), ``"length"`` (the median
+    ``kinds[i]`` is ``"success"`` (the default: rolling success rate), ``"eval"`` (the evaluations'
+    success_once, :func:`variant_eval_curve`), ``"length"`` (the median
     length of the successful episodes, :mod:`.lengths`) or ``"updates"`` (the success rate against
     gradient updates). Written as a PNG with matplotlib's Agg
     canvas (no display, no global backend change)."""
@@ -128,6 +147,9 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
         if kind == "length":
             ax.set_ylabel("length of successful episodes (median, env steps)")
             ax.set_ylim(bottom=0)
+        elif kind == "eval":
+            ax.set_ylabel("eval success_once (deterministic policy)")
+            ax.set_ylim(-0.02, 1.02)
         else:
             ax.set_ylabel(f"success rate (rolling {window} episodes)")
             ax.set_ylim(-0.02, 1.02)

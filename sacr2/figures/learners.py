@@ -11,8 +11,13 @@ counts over its whole run. Columns, per learner (mean ± s.e. over seeds unless 
   chance that a random seed of this learner beats a random seed of the reference [95% CI];
 * **updates by H**: the gradient updates the schedule makes by then (:mod:`sacr2.schedule`), since
   on a CPU the updates are the cost;
+* **updates to 90%**: the updates the schedule has made by each seed's env steps to 90%;
 * **wall time per run**: the training time of the whole run (:mod:`.wall_time`), per CPU that its
-  records name, since a run's hours are the machine's as much as the learner's.
+  records name, since a run's hours are the machine's as much as the learner's;
+* **eval: env steps to 90%**, **eval: success_once at the end**: from the runs' evaluations
+  (``eval.every``; :mod:`sacr2.evaluation`), as ManiSkill reports its curves: the first evaluation
+  whose deterministic episodes succeed at least 90% of the time, and the last evaluation's rate.
+  "—" for a learner whose records hold no evaluations.
 """
 from __future__ import annotations
 
@@ -37,6 +42,24 @@ def success_at(run, step: float, window: int = 100) -> float:
     return float(np.interp(step, x, y))
 
 
+def eval_steps_to(run, threshold: float = 0.9) -> float | None:
+    """The env steps of the first evaluation with success_once >= ``threshold``; None if none."""
+    ev = run.evaluations
+    if ev is None or not len(ev):
+        return None
+    hit = ev.index[ev["success_once"] >= threshold]
+    return float(ev.loc[hit[0], "env_step"]) if len(hit) else None
+
+
+def eval_final(run) -> float | None:
+    ev = run.evaluations
+    return None if ev is None or not len(ev) else float(ev["success_once"].iloc[-1])
+
+
+def _mean_se_or_nan(values: list[float]) -> tuple[float, float]:
+    return tuple(map(float, mean_se(values))) if values else (math.nan, math.nan)
+
+
 def learners_table(members: Sequence[tuple[str, Variant]], reference: str, window: int = 100,
                    threshold: float = 0.9, reps: int = 5000, seed: int = 0) -> pd.DataFrame:
     """One row per ``(name, variant)``; ``reference`` names the member the others are compared to."""
@@ -58,13 +81,22 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
         for r in v.runs:
             if r.wall_s is not None:
                 by_cpu.setdefault(_cpu(r) or "a CPU not recorded", []).append(r.wall_s / 3600)
+        schedule = schedule_of(v.flat)
+        u_mean, u_se = _mean_se_or_nan([float(updates_at(st, **schedule)) for st in steps])
+        with_eval = [r for r in v.runs if r.evaluations is not None]
+        ev_steps = [s for s in (eval_steps_to(r, threshold) for r in with_eval) if s is not None]
+        ev_final = [f for f in (eval_final(r) for r in with_eval) if f is not None]
         rows.append({
             "learner": name, "n_seeds": len(v.runs), "n_solved": len(steps),
+            f"updates_to_{pct}_mean": u_mean, f"updates_to_{pct}_se": u_se,
+            "eval_n": len(with_eval), "eval_solved": len(ev_steps),
+            f"eval_steps_to_{pct}_mean": _mean_se_or_nan(ev_steps)[0], f"eval_steps_to_{pct}_se": _mean_se_or_nan(ev_steps)[1],
+            "eval_final_mean": _mean_se_or_nan(ev_final)[0], "eval_final_se": _mean_se_or_nan(ev_final)[1],
             f"steps_to_{pct}_mean": float(s_mean), f"steps_to_{pct}_se": float(s_se),
             "success_at_h_mean": float(at_mean), "success_at_h_se": float(at_se),
             "auc_iqm": a[0], "auc_ci_low": a[1], "auc_ci_high": a[2],
             "p_better": poi[0], "p_better_ci_low": poi[1], "p_better_ci_high": poi[2],
-            "updates_by_h": int(updates_at(horizon, **schedule_of(v.flat))),
+            "updates_by_h": int(updates_at(horizon, **schedule)),
             "wall_n": sum(map(len, by_cpu.values())),
             "wall_by_cpu": _walls_text(by_cpu),
             "horizon": float(horizon), "reference": reference,
@@ -96,9 +128,10 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
     ref = table["reference"].iloc[0]
     lines = [f"### {title}", "",
              f"| learner | seeds | solved | env steps to {pct}% | success at {h / 1000:,.0f}k | AUC to "
-             f"{h / 1000:,.0f}k, IQM [95% CI] | P(better than {ref}) [95% CI] | updates by {h / 1000:,.0f}k "
-             "| wall time per run (h) |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             f"{h / 1000:,.0f}k, IQM [95% CI] | P(better than {ref}) [95% CI] | updates to {pct}% "
+             f"| updates by {h / 1000:,.0f}k | wall time per run (h) | eval: env steps to {pct}% "
+             "| eval: success_once at the end |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for _, r in table.iterrows():
         steps = plus_minus(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
         at = plus_minus(r["success_at_h_mean"], r["success_at_h_se"], ".2f")
@@ -107,14 +140,23 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
         wall = r["wall_by_cpu"] or "—"
         if 0 < r["wall_n"] < r["n_seeds"]:
             wall += f" ({r['wall_n']} of {r['n_seeds']} seeds)"
+        upd = plus_minus(r[f"updates_to_{pct}_mean"], r[f"updates_to_{pct}_se"], ",.0f")
+        if r["eval_n"]:
+            ev_steps = (plus_minus(r[f"eval_steps_to_{pct}_mean"], r[f"eval_steps_to_{pct}_se"], ",.0f")
+                        + f" ({r['eval_solved']}/{r['eval_n']})")
+            ev_final = plus_minus(r["eval_final_mean"], r["eval_final_se"], ".2f")
+        else:
+            ev_steps = ev_final = "—"
         lines.append(f"| {r['learner']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {at} | {a} "
-                     f"| {p} | {r['updates_by_h']:,} | {wall} |")
+                     f"| {p} | {upd} | {r['updates_by_h']:,} | {wall} | {ev_steps} | {ev_final} |")
     lines += ["",
               f"Every column but *env steps to {pct}%* is read at {h:,.0f} env steps, the shortest run's end, "
               f"so that a learner run for longer is not credited for it. Success is over a rolling window of "
               f"{window} episodes. *AUC*: the area under that curve to {h / 1000:,.0f}k, over "
               f"{h / 1000:,.0f}k. *P(better)*: rliable's probability of improvement on that AUC, the chance "
               f"that a seed of the learner beats a seed of {ref}. *Wall time*: the whole run's training time "
-              "from its log, per CPU that the run's provenance names.",
+              "from its log, per CPU that the run's provenance names. *eval*: the deterministic policy's "
+              "success_once on the runs' own evaluations (eval.every), as ManiSkill reports its curves; "
+              "— where the records hold none.",
               ""]
     return "\n".join(lines)
