@@ -39,6 +39,8 @@ mechanisms:
 # run extrapolated from it: overrides of the training config for each.
 env_tasks:
   pick: [task=pick, demo=none]
+  stack: [task=stack, demo=none]
+  peg: [task=peg, demo=none]         # its env rebuilds the scene at every reset (reconfiguration_freq=1)
 # The run extrapolated (its update rate is the `paper` row's): the default config, budget=paper.
 paper_run: [algo=sacr2, budget=paper]
 paper_mechanism: paper
