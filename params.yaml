@@ -9,7 +9,7 @@ tasks:
   reach: &reach ReachTarget-v1_panda_stick_r0.05_box-0.1,-0.3,0.1,0.3,0.3,0.5_T100
   pick: &pick PickCube-v1_panda_T50
 # experiment (any of conf/experiment/) -> its task's demo set (a dep of its train stage); the paper's
-# four, pick, and the which-learner study (README: value floor, RLPD) by default
+# four, pick, and the which-learner study (docs/learners.md: value floor, RLPD) by default
 experiments:
   no_demos: *reach
   sota: *reach
@@ -21,7 +21,7 @@ experiments:
   pick_rlpd: *pick
   rlpd: *reach
 # figure -> what python -m sacr2.figures draws it from, as docs/results' committed figures are drawn
-# from the records in docs/results/runs (README, docs/results.md): the paper figures by name (--figure,
+# from the records in docs/results/runs (docs/results.md): the paper figures by name (--figure,
 # selected by config from every run, so fig. 2 takes its SAC+Demo* from sota's runs), no_demos as one
 # panel of its runs (--name). Each writes docs/results/<figure>.png and its tables.
 figures:

@@ -1,4 +1,4 @@
-# python -m sacr2 composes one option of each group; see README.md for the presets.
+# python -m sacr2 composes one option of each group; see docs/configuration.md for the presets.
 # algo comes after buffer so that a preset can switch replay mechanisms (e.g. PER) on; a variant
 # (conf/variant/, one curve of a paper figure) comes last and may change anything.
 defaults:
@@ -15,7 +15,7 @@ device: cpu                 # cpu | cuda
 resume: null                # a run folder to continue (sacr2/train/checkpoint.py)
 torch_threads: 1            # the update is op-dispatch bound: one thread is fastest on small nets
 numerics: native            # native | portable: kernels pinned to x86-64 AVX2 (docs/numerics.md)
-flush_denormal: true        # CPU: denormal floats become zero; without it updates slow ~4x as a run ages (README, Speed)
+flush_denormal: true        # CPU: denormal floats become zero; without it updates slow ~4x as a run ages (docs/performance.md)
 
 train:
   checkpoint_every: 10000   # updates between checkpoints (and one at the end)

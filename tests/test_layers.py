@@ -1,4 +1,4 @@
-"""The import layers (README "Layout"): sacr2.planning knows no task and nothing of sacr2 above it;
+"""The import layers (docs/architecture.md): sacr2.planning knows no task and nothing of sacr2 above it;
 the tasks build on it; only sacr2.task_registry reaches the tasks. Read from the source (AST), so
 imports inside functions count too, and no module is imported."""
 from __future__ import annotations

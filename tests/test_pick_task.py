@@ -105,7 +105,7 @@ def test_planner_demos_for_a_task_without_a_demo_script_are_refused_in_one_line(
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert lines[-1].startswith("error: demo.source=planner: the motion planner plans demos for "
-                                "ReachTarget-v1, PickCube-v1, not task.id=PushCube-v1")
+                                "ReachTarget-v1, PickCube-v1, StackCube-v1, PegInsertionSide-v1, not task.id=PushCube-v1")
     assert "Traceback" not in proc.stderr
 
 

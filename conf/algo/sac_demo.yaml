@@ -9,7 +9,7 @@ defaults:
 algo:
   name: sac_demo
   pretrain_updates: 3000    # paper sec. 5: 3000 pre-training iterations before collecting data
-  l2: 1.0e-5                # paper sec. 5 "L2 regularization on the weights"; value not given (see README)
+  l2: 1.0e-5                # paper sec. 5 "L2 regularization on the weights"; value not given (docs/glossary.md, L2)
 
 buffer:
   per:

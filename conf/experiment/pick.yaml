@@ -1,5 +1,5 @@
 # @package _global_
-# The paper's question on a second task (README, "The pick task"): SAC, SAC+Demo, SAC+Demo*, SACR2
+# The paper's question on a second task (docs/pick.md): SAC, SAC+Demo, SAC+Demo*, SACR2
 # and SACR2* on ManiSkill's PickCube-v1 with its motion-planned grasp demos (tasks/pick_demo.py).
 # SACR2's b = 1 = R (1 - gamma), as the horizon study concludes (docs/horizon.md: any larger b makes
 # postponing the terminal reward pay); N = auto, the pick demos' mean length.

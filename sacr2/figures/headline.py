@@ -1,14 +1,14 @@
-"""The README's headline table, written from the committed summary and aggregate tables.
+"""The headline table of docs/results.md, written from the committed summary and aggregate tables.
 
 Which rows it shows, under which labels, is data: ``docs/results/headline.yaml`` names, per row,
 the table (``docs/results/<table>_summary.csv`` and ``_aggregate.csv``, as ``python -m
 sacr2.figures --figure <table>`` writes them) and the variant in it. The table goes between two
-markers in the README, so that redrawing a figure and then this command is all it takes to bring
-the README's numbers up to date, and ``--check`` (run by the tests) fails while they are not.
+markers in docs/results.md, so that redrawing a figure and then this command is all it takes to bring
+its numbers up to date, and ``--check`` (run by the tests) fails while they are not.
 
     python -m sacr2.figures.headline                  # print the table
-    python -m sacr2.figures.headline --write          # replace the README's block
-    python -m sacr2.figures.headline --check          # exit 1 if the README's block is stale
+    python -m sacr2.figures.headline --write          # replace the block in docs/results.md
+    python -m sacr2.figures.headline --check          # exit 1 if that block is stale
 """
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ import yaml
 
 from .runs import FiguresError, one_line_errors
 
-# the rows come from docs/results/headline.yaml; the markers say so to whoever edits the README
+# the rows come from docs/results/headline.yaml; the markers say so to whoever edits the page
 BEGIN = "<!-- headline table: docs/results/headline.yaml, python -m sacr2.figures.headline --write -->"
 END = "<!-- end of headline table -->"
 ROW_KEYS = ("label", "demos", "table", "variant")
@@ -130,12 +130,12 @@ def current_block(text: str, path: Path) -> str:
 
 
 def _write_atomic(path: Path, text: str) -> None:
-    # a failed write leaves the README as it was, never half a file
+    # a failed write leaves the page as it was, never half a file
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
-        os.chmod(tmp, path.stat().st_mode & 0o7777)  # mkstemp's 0600 is not the README's mode
+        os.chmod(tmp, path.stat().st_mode & 0o7777)  # mkstemp's 0600 is not the page's mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -145,11 +145,11 @@ def _write_atomic(path: Path, text: str) -> None:
 @one_line_errors
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sacr2.figures.headline",
-                                 description="The README's headline table from the committed summary tables.")
+                                 description="The headline table of docs/results.md from the committed summary tables.")
     ap.add_argument("--spec", default="docs/results/headline.yaml", help="the rows (default: %(default)s)")
     ap.add_argument("--results", default=None,
                     help="folder of the <table>_summary.csv/_aggregate.csv files (default: the spec's folder)")
-    ap.add_argument("--readme", default="README.md", help="the file holding the table (default: %(default)s)")
+    ap.add_argument("--readme", default="docs/results.md", help="the file holding the table (default: %(default)s)")
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--write", action="store_true", help="replace the table in --readme")
     mode.add_argument("--check", action="store_true", help="exit 1 if the table in --readme differs")
