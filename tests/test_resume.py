@@ -1,10 +1,12 @@
-"""Same seed, same metrics.csv; a run killed mid-way and resumed, the same metrics.csv again."""
+"""Same seed, same metrics.csv; a run killed mid-way and resumed, the same metrics.csv again, and
+the same final checkpoint, tensor for tensor."""
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
@@ -33,6 +35,41 @@ def test_same_seed_same_metrics(reference, tmp_path):
     assert (other / "metrics.csv").read_bytes() != (reference / "metrics.csv").read_bytes()
 
 
+def _leaves(value, path=""):
+    """Every value of a checkpoint by its path: tensors, numbers, RNG states."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _leaves(v, f"{path}/{k}")
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            yield from _leaves(v, f"{path}/{i}")
+    else:
+        yield path, value
+
+
+def assert_same_final_checkpoint(run: Path, reference: Path) -> None:
+    """The continuation's final checkpoint equals the uninterrupted run's bit for bit: every
+    parameter and target parameter, Adam's moments and steps, log alpha, the replay's contents and
+    priorities, the counters and the RNG states (the config differs: it names the run's folder)."""
+    got, want = (torch.load(r / "checkpoint.pt", weights_only=False) for r in (run, reference))
+    assert got["counters"]["finished"] and want["counters"]["finished"]
+    got, want = ({p: v for p, v in _leaves(s) if not p.startswith("/config/")} for s in (got, want))
+    assert got.keys() == want.keys()
+    tensors = [p for p, v in want.items() if isinstance(v, torch.Tensor)]
+    # what the comparison covers, so that a checkpoint that lost a part cannot pass by omission
+    assert "/agent/log_alpha" in tensors and any(p.startswith("/agent/critic_target.") for p in tensors)
+    for opt in ("actor_opt", "critic_opt", "alpha_opt"):
+        for moment in ("exp_avg", "exp_avg_sq", "step"):
+            assert any(p.startswith(f"/optimizers/{opt}/state/") and p.endswith(moment) for p in tensors), (opt, moment)
+    for part in ("/storage/data", "/sampler/tree/leaves"):  # the transitions and their priorities
+        assert any(p.startswith("/replay/") and p.endswith(part) for p in tensors), part
+    for p, v in want.items():
+        if isinstance(v, torch.Tensor):
+            assert v.dtype == got[p].dtype and v.shape == got[p].shape and torch.equal(v, got[p]), p
+        else:
+            assert type(v) is type(got[p]) and (np.array_equal(v, got[p]) if isinstance(v, np.ndarray) else v == got[p]), p
+
+
 def _kill_when(run: Path, proc: subprocess.Popen, rows: int, sig: int) -> None:
     deadline = time.time() + 240
     metrics = run / "metrics.csv"
@@ -58,6 +95,7 @@ def test_killed_and_resumed_run_matches(reference, tmp_path, sig):
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     assert (run / "metrics.csv").read_bytes() == (reference / "metrics.csv").read_bytes()
     assert partial and (reference / "metrics.csv").read_bytes().startswith(partial[: partial.rfind(b"\n") + 1])
+    assert_same_final_checkpoint(run, reference)
     verify = subprocess.run([Path(sys.executable).with_name("rerun"), "rrd", "verify", run / "run.rrd"],
                             capture_output=True)
     assert verify.returncode == 0
@@ -106,3 +144,4 @@ def test_two_envs_killed_mid_episode_and_resumed_matches(tmp_path):
     assert run_cli(f"resume={run}", cwd=ROOT).returncode == 0
     rows = (ref / "metrics.csv").read_bytes()
     assert (run / "metrics.csv").read_bytes() == rows and rows.count(b"\n") > 4
+    assert_same_final_checkpoint(run, ref)
