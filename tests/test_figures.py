@@ -249,6 +249,8 @@ def test_auc_and_aggregate_table(abc):
                               (aucs, agg.auc_ci_low, agg.auc_ci_high)):
         exact = exact_bootstrap(values, np.mean)   # 3 values: the IQM is the mean
         assert is_quantile(low, exact, 0.025, 500) and is_quantile(high, exact, 0.975, 500)
+        # and exactly the interval iqm_ci (checked above against the exact bootstrap) gives these values
+        assert (low, high) == F.iqm_ci(values, reps=500, seed=0)[1:]
     assert agg.auc_iqm == pytest.approx(np.mean(aucs))
     assert agg.n_seeds == 3
 
