@@ -160,3 +160,35 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
               "— where the records hold none.",
               ""]
     return "\n".join(lines)
+
+
+def plot_cost(tables: Sequence[tuple[str, pd.DataFrame]], path, threshold: float = 0.9):
+    """Env steps to ``threshold`` against updates to it, one point per learner (mean ± s.e. over
+    the seeds that got there), one panel per table: sample efficiency against compute, since on a
+    CPU the updates are what a run pays. A learner no seed of which got there is left out."""
+    from pathlib import Path
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    pct = percent_label(threshold)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig = Figure(figsize=(6.0 * len(tables), 4.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, len(tables), squeeze=False).ravel()
+    for ax, (title, t) in zip(axes, tables):
+        for i, (_, r) in enumerate(t.iterrows()):
+            x, y = r[f"updates_to_{pct}_mean"], r[f"steps_to_{pct}_mean"]
+            if math.isnan(x) or math.isnan(y):
+                continue
+            xe, ye = (0.0 if math.isnan(v) else v for v in (r[f"updates_to_{pct}_se"], r[f"steps_to_{pct}_se"]))
+            ax.errorbar(x, y, xerr=xe, yerr=ye, fmt="o", color=f"C{i % 10}",
+                        label=f"{r['learner']} ({r['n_solved']}/{r['n_seeds']})")
+        ax.set_xlabel(f"gradient updates to {pct}%")
+        ax.set_ylabel(f"env steps to {pct}%")
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.savefig(path, dpi=110)
+    return path

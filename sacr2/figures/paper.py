@@ -20,7 +20,7 @@ from typing import Sequence
 import pandas as pd
 
 from .curves import plot_panels, variant_curve, variant_updates_curve
-from .learners import learners_markdown, learners_table
+from .learners import learners_markdown, learners_table, plot_cost
 from .lengths import variant_length_curve
 from .runs import FiguresError, Run, Variant, group_runs, label_variants, load_runs, matches
 from .summary import aggregate_table, summary_markdown, summary_table
@@ -37,8 +37,9 @@ def _positive(v) -> bool:
 
 
 # The paper's task, the reach (tasks/reach.py); the pick (task=pick) has a figure of its own.
-REACH = {"task.id": "ReachTarget-v1"}
-PICK = {"task.id": "PickCube-v1"}
+# The paper's setting (an episode ends at its success): every record made before the key reads so.
+REACH = {"task.id": "ReachTarget-v1", "task.end_on_success": True}
+PICK = {"task.id": "PickCube-v1", "task.end_on_success": True}
 # SAC+Demo (paper sec. 5): demos in one buffer, PER, 3000 pre-training updates on 200 demos. The
 # 200 is not matched: budget=smoke shrinks it (to 20), and the budget is free; the pre-training
 # ablations, which set other counts, name theirs.
@@ -48,7 +49,8 @@ SAC_DEMO = {**REACH, "demo.source": _demos, "algo.rewards.scheme": "env", "buffe
             # Without the extension's value floor and the fig. 2 intervention's ceiling (docs/results.md),
             # with the entropy term in the target (eq. 3; docs/learners.md's test turns it off): a
             # record made before those keys reads as these values (sacr2.keys, ``older``).
-            "algo.value_floor": False, "algo.value_ceiling": None, "algo.entropy_backup": True}
+            "algo.value_floor": False, "algo.value_ceiling": None, "algo.entropy_backup": True,
+            "algo.layer_norm": False}
 SAC_DEMO_STAR = {**SAC_DEMO, "algo.nstep.enabled": True, "algo.bc.enabled": True}
 SACR2 = {**SAC_DEMO, "algo.rewards.scheme": "sacr2"}
 SACR2_STAR = {**SAC_DEMO_STAR, "algo.rewards.scheme": "sacr2"}
@@ -174,6 +176,26 @@ def _learner_panels(task: dict, where: str) -> list[Panel]:
             Panel(f"Success against updates, {where}", members, "updates")]
 
 
+def _screen_panels() -> list[Panel]:
+    """The lead-learner screen on the grasp (+experiment=screen; docs/learners.md): RLPD with its
+    temperature from 0.01 and each change alone, SAC+Demo* with RLPD's critics, and SAC+Demo*
+    itself. The reference is the screen's base. Success against env steps, and against updates."""
+    base = {**RLPD_WALLTIME, **PICK, "algo.init_alpha": 0.01, "algo.value_floor": False, "algo.random_steps": 5000,
+            "algo.pretrain_updates": 0}
+    star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}
+    members = (Member("RLPD, alpha from 0.01 (the base)", base),
+               Member("+ value floor", {**base, "algo.value_floor": True}),
+               Member("+ L_n", {**base, "algo.nstep.enabled": True}),
+               Member("+ L_BC", {**base, "algo.bc.enabled": True}),
+               Member("+ 1000 random steps", {**base, "algo.random_steps": 1000}),
+               Member("+ 3000 pre-training updates", {**base, "algo.pretrain_updates": 3000}),
+               Member("+ 1 update per env step", {**base, "algo.updates_per_round": 32}),
+               Member("SAC+Demo*", star),
+               Member("SAC+Demo*, RLPD's LayerNorm critics", {**star, "algo.layer_norm": True}))
+    return [Panel("Success, the grasp", members, reference=members[0].name),
+            Panel("Success against updates, the grasp", members, "updates")]
+
+
 def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
     SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace;
@@ -233,6 +255,10 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     # README, which learner). A row per task.
     PaperFigure("rlpd", "Which learner with demos: SAC+Demo*, the value floor and RLPD (README, which learner)",
                 tuple(_learner_panels(REACH, "reach") + _learner_panels(PICK, "pick")), ncols=3),
+    # Not a paper figure: which of the paper's mechanisms and RLPD's settings close the gap between
+    # the two tasks' best learners (+experiment=screen; docs/learners.md, the lead-learner screen).
+    PaperFigure("screen", "The lead-learner screen on the grasp: RLPD from alpha 0.01, one change at a time",
+                tuple(_screen_panels())),
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}
@@ -336,13 +362,15 @@ def make_figure(variants: Sequence[Variant] | Sequence[Run], figure: str | Paper
     md = summary_markdown(table, window, threshold, fig.title)
     agg = aggregate_table(shown, window, reps=reps)
     # a learners table for each panel that names a reference, when the reference was run
-    learners = [learners_markdown(learners_table(members, p.reference, window, threshold, reps), p.title, window,
-                                  threshold)
-                for p, (_, members) in zip(fig.panels, panels)
-                if p.reference is not None and p.reference in [n for n, _ in members]]
+    tables = [(p.title, learners_table(members, p.reference, window, threshold, reps))
+              for p, (_, members) in zip(fig.panels, panels)
+              if p.reference is not None and p.reference in [n for n, _ in members]]
+    learners = [learners_markdown(t, title, window, threshold) for title, t in tables]
     files = {"png": png}
     if learners:
         md = md + "\n" + "\n".join(learners)
+        # sample efficiency against compute: env steps to the threshold against updates to it
+        files["cost_png"] = plot_cost(tables, out / f"{fig.name}_cost.png", threshold)
     if write:
         files["summary_md"] = out / f"{fig.name}_summary.md"
         files["summary_md"].write_text(md)
