@@ -50,9 +50,9 @@ def generation(family: int | None, model_number: int | None) -> str:
     return "" if family is None else f"family {family} model {model_number}"
 
 
-# AMD's family numbers (0x17, 0x19) are AMD's own (Intel's x86-64 CPUs are family 6), so the pair
+# AMD's family numbers (0x17, 0x19, 0x1a) are AMD's own (Intel's x86-64 CPUs are family 6), so the pair
 # names a generation without the vendor: the ones this project's machines have been
-MICROARCHITECTURES = {(23, 1): "Zen 1", (25, 1): "Zen 3", (25, 17): "Zen 4"}
+MICROARCHITECTURES = {(23, 1): "Zen 1", (25, 1): "Zen 3", (25, 17): "Zen 4", (26, 2): "Zen 5"}
 
 
 def cpu_label(model: str, family: int | None, model_number: int | None) -> str:
