@@ -1,0 +1,5 @@
+- variant=rlpd_low_alpha_floor
+- seed=1
+- +experiment=screen
+- algo.compile=True
+- logger.rollout_every=2000
