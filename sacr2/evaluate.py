@@ -32,9 +32,9 @@ from omegaconf import DictConfig, OmegaConf
 from sacr2.config import ConfigError
 from sacr2.rollout import Rollout, rollout
 from sacr2.rules import BOOL, NON_NEGATIVE_INT, POSITIVE_INT
-from sacr2.seeding import derive_seed
+from sacr2.seeding import EVAL_SEED_BASE
+from sacr2.seeding import eval_reset_seed as reset_seed
 
-EVAL_SEED_BASE = 2**31  # above every seed derive_seed gives (31 bits): see the module doc
 Z_95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
 DEFAULTS: dict[str, Any] = {"episodes": 100, "seed": 0, "record": True, "values": False, "device": "cpu"}
@@ -84,10 +84,6 @@ def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, flo
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     return max(0.0, centre - half), min(1.0, centre + half)
-
-
-def reset_seed(seed: int, episode: int) -> int:
-    return EVAL_SEED_BASE + derive_seed(seed, "eval", episode)
 
 
 def summarise(rollouts: Sequence[Rollout], seed: int) -> dict[str, Any]:

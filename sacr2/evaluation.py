@@ -7,7 +7,7 @@ ManiSkill's RLPD (``examples/baselines/rlpd/train_ms3.py`` on StoneT2000/rfcl) l
 (``task.end_on_success=true``) an episode ends at its success, so the two are equal.
 
 Training's numbers do not move: the evaluation has its own env, resets it with seeds of its own
-(``sacr2.evaluate.reset_seed``: [2**31, 2**32), apart from every training episode's and demo's
+(``sacr2.seeding.eval_reset_seed``: [2**31, 2**32), apart from every training episode's and demo's
 31-bit seeds), and draws from no generator of training's (the policy's mean needs no noise).
 Each evaluation is a row of ``eval.csv`` and a set of ``eval/*`` scalars in the recording.
 """
@@ -18,8 +18,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from sacr2.evaluate import reset_seed
 from sacr2.rollout import Rollout, rollout
+from sacr2.seeding import eval_reset_seed
 
 COLUMNS = ["env_step", "update", "episodes", "success_once", "success_at_end", "return", "length"]
 
@@ -64,7 +64,7 @@ class Evaluator:
         start = time.perf_counter()
         # The same reset seeds at every evaluation: each row compares one policy with the last on
         # the same episodes, as ManiSkill's eval envs do from their fixed seed.
-        rollouts = [rollout(self._env, agent, reset_seed(self.seed, i), int(self.task["max_episode_steps"]),
+        rollouts = [rollout(self._env, agent, eval_reset_seed(self.seed, i), int(self.task["max_episode_steps"]),
                             self.device, render=False, end_on_success=bool(self.task["end_on_success"]))
                     for i in range(self.episodes)]
         return summarise(rollouts, time.perf_counter() - start)

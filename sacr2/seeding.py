@@ -15,6 +15,16 @@ def derive_seed(seed: int, stream: str, index: int = 0) -> int:
     return int(np.random.SeedSequence([seed, key, index]).generate_state(1)[0] >> 1)
 
 
+# Evaluation episodes (python -m sacr2.evaluate, and eval.every during training) reset with seeds
+# above every seed derive_seed gives (31 bits), so they are never a training episode's or a demo's.
+EVAL_SEED_BASE = 2**31
+
+
+def eval_reset_seed(seed: int, episode: int) -> int:
+    """The reset seed of evaluation episode ``episode`` of a run seeded ``seed``: in [2**31, 2**32)."""
+    return EVAL_SEED_BASE + derive_seed(seed, "eval", episode)
+
+
 def seed_everything(seed: int) -> torch.Generator:
     """Seed the global generators (network init, policy noise) and return the replay's own generator."""
     random.seed(seed)
