@@ -7,43 +7,18 @@ from pathlib import Path
 
 import pytest
 import torch
-from omegaconf import OmegaConf
 
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import reset_to_demo
-from sacr2.envs import make_env
 from sacr2.episode import Episode, as_continuing
 from sacr2.figures.lengths import final_success_length
 from sacr2.replay.nstep import episode_transitions
 from sacr2.replay.rewards import sacr2_rewards
 from tasks.reach import OBS_TCP_POS
+from test_collect import FAR, LIMIT, SWEEP, TASK, env1, sweep_path  # noqa: F401  (the reach with a 25-step limit, its sweep)
 
-ROOT = Path(__file__).resolve().parents[1]
-LIMIT = 25
-TASK = OmegaConf.load(ROOT / "conf" / "task" / "reach.yaml")
-TASK.max_episode_steps = LIMIT
 R, RADIUS = float(TASK.success_reward), float(TASK.target_radius)
-SWEEP = torch.tensor([1.0, 0, 0, 0, 0, 0, 0])  # turns the base joint: the TCP sweeps ~2.5 cm a step
-FAR = torch.tensor([2.0, 2.0, 2.0])
 CENTRE_STEP = 8  # the target's centre: the sweep's TCP after this many steps
-
-
-@pytest.fixture(scope="module")
-def env():
-    e = make_env(TASK, num_envs=1)
-    yield e
-    e.close()
-
-
-@pytest.fixture(scope="module")
-def path(env) -> torch.Tensor:
-    """TCP positions along the sweep, [LIMIT + 1, 3], with the target out of reach."""
-    obs, _ = env.reset(seed=0, options={"target_pos": FAR[None]})
-    tcp = [obs[0, OBS_TCP_POS]]
-    for _ in range(LIMIT):
-        obs, *_ = env.step(SWEEP[None])
-        tcp.append(obs[0, OBS_TCP_POS])
-    return torch.stack(tcp)
 
 
 def target_hook(target: torch.Tensor):
@@ -63,47 +38,47 @@ def collect(env, hook, policy, end_on_success: bool) -> Episode:
     raise AssertionError("no episode ended within the time limit")
 
 
-def test_an_episode_that_sweeps_through_the_ball_runs_to_its_limit(env, path):
-    target = path[CENTRE_STEP]
-    inside = [(p - target).norm().item() <= RADIUS for p in path]  # after each step t: inside[t + 1]
+def test_an_episode_that_sweeps_through_the_ball_runs_to_its_limit(env1, sweep_path):
+    target = sweep_path[CENTRE_STEP]
+    inside = [(p - target).norm().item() <= RADIUS for p in sweep_path]  # after each step t: inside[t + 1]
     first = inside.index(True) - 1
     assert 0 < first < CENTRE_STEP and not inside[-1]  # the sweep enters the ball and leaves it
 
-    ep = collect(env, target_hook(target), lambda t, obs: SWEEP, end_on_success=False)
+    ep = collect(env1, target_hook(target), lambda t, obs: SWEEP, end_on_success=False)
     assert len(ep) == LIMIT and not ep.terminated and ep.truncated
     assert ep.success and ep.first_success == first and not ep.success_at_end
     assert ep.reward.tolist() == [R * inside[t + 1] for t in range(LIMIT)]
 
-    paper = collect(env, target_hook(target), lambda t, obs: SWEEP, end_on_success=True)
+    paper = collect(env1, target_hook(target), lambda t, obs: SWEEP, end_on_success=True)
     assert len(paper) == first + 1 and paper.terminated and paper.success and paper.success_at_end
     assert paper.first_success == first and paper.reward.tolist() == [0.0] * first + [R]
 
 
-def test_an_episode_that_holds_its_success_is_solved_at_its_end(env, path):
-    target = path[CENTRE_STEP]
-    first = [(p - target).norm().item() <= RADIUS for p in path].index(True) - 1
+def test_an_episode_that_holds_its_success_is_solved_at_its_end(env1, sweep_path):
+    target = sweep_path[CENTRE_STEP]
+    first = [(p - target).norm().item() <= RADIUS for p in sweep_path].index(True) - 1
     # sweep until inside (the observation's TCP within the ball), then hold still
     hold = lambda t, obs: SWEEP if (obs[0, OBS_TCP_POS] - target).norm() > RADIUS else torch.zeros(7)  # noqa: E731
-    ep = collect(env, target_hook(target), hold, end_on_success=False)
+    ep = collect(env1, target_hook(target), hold, end_on_success=False)
     assert len(ep) == LIMIT and ep.success and ep.success_at_end and ep.first_success == first
     assert ep.reward.tolist() == [0.0] * first + [R] * (LIMIT - first)
 
 
-def test_reset_to_a_demo_state_gets_the_whole_time_limit(env, path):
+def test_reset_to_a_demo_state_gets_the_whole_time_limit(env1, sweep_path):
     """Reset to demos: an episode started from a demo's state runs the full limit from there."""
-    obs, _ = env.reset(seed=3, options={"target_pos": FAR[None]})
-    base = env.unwrapped
+    obs, _ = env1.reset(seed=3, options={"target_pos": FAR[None]})
+    base = env1.unwrapped
     states = [base.get_state_dict()]
     for _ in range(6):
-        env.step(SWEEP[None])
+        env1.step(SWEEP[None])
         states.append(base.get_state_dict())
     env_states = {g: {n: torch.cat([s[g][n] for s in states]) for n in states[0][g]} for g in states[0]}
     demo = Episode(obs=torch.zeros(6, obs.shape[1]), action=SWEEP.repeat(6, 1), reward=torch.zeros(6),
                    next_obs=torch.zeros(6, obs.shape[1]), terminated=False, truncated=False, success=False,
                    is_demo=True, seed=3, env_states=env_states)
-    ep = collect(env, lambda e, k, i: reset_to_demo(e, demo, 4), lambda t, obs: SWEEP, end_on_success=False)
+    ep = collect(env1, lambda e, k, i: reset_to_demo(e, demo, 4), lambda t, obs: SWEEP, end_on_success=False)
     assert len(ep) == LIMIT and ep.truncated and not ep.success and ep.first_success is None
-    torch.testing.assert_close(ep.obs[0, OBS_TCP_POS], path[4], atol=1e-4, rtol=0)  # it did start at the demo's step 4
+    torch.testing.assert_close(ep.obs[0, OBS_TCP_POS], sweep_path[4], atol=1e-4, rtol=0)  # it did start at the demo's step 4
 
 
 # -- the mechanisms on hand-made episodes ---------------------------------------------------------
