@@ -71,7 +71,8 @@ def test_full_disk_is_one_line_and_the_previous_checkpoint_survives(small_disk):
     assert sorted(p.name for p in run.iterdir() if "checkpoint" in p.name) == ["checkpoint.pt"]
     rows = (run / "metrics.csv").read_text().splitlines()
     assert rows[0].startswith("episode,env_step")
-    assert all(len(r.split(",")) == 9 for r in rows[1:-1])  # only the row being written may be cut
+    columns = len(rows[0].split(","))
+    assert len(rows) > 2 and all(len(r.split(",")) == columns for r in rows[1:-1])  # only the row being written may be cut
 
 
 @pytest.fixture(scope="module")
