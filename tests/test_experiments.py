@@ -27,12 +27,13 @@ HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ab
                  "value_floor", "value_floor_fast"}
 SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
-LEARNERS = {"rlpd", "pick_rlpd"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
+LEARNERS = {"rlpd", "pick_rlpd", "pick_rlpd_ms"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
+SCREENS = {"screen"}  # the lead-learner screen: seeds 0 and 1 of each change (docs/learners.md)
 CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | CHECKS
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | CHECKS
 
 
 def test_portable_is_sota_b1s_first_20k_env_steps_in_portable_mode():
@@ -90,7 +91,8 @@ def test_sota_fast_runs_on_demos_timed_like_the_agent_and_sota_b1_on_the_default
 def test_experiment_variants_compose_over_four_seeds(name):
     cfg = _compose(f"+experiment={name}")
     params = cfg.hydra.sweeper.params
-    assert params.seed == ("0" if name in CHECKS else "0,1,2,3")  # a check is one run, compared across machines
+    # a check is one run, compared across machines; a screen two seeds of each change
+    assert params.seed == ("0" if name in CHECKS else "0,1" if name in SCREENS else "0,1,2,3")
     for variant in params.variant.split(","):
         run = _compose(f"+experiment={name}", f"variant={variant}")
         assert run.hydra.runtime.choices.variant == variant
