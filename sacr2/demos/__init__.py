@@ -107,6 +107,8 @@ def _planned(request: DemoRequest, *, force: bool = False,
                     "(%d plan failures, %d execution failures)", path, stats.successes, request.count,
                     stats.attempts, stats.plan_failures, stats.execution_failures)
     return path, stats
+
+
 @contextlib.contextmanager
 def _exclusive(path: Path) -> Iterator[None]:
     """An exclusive lock on ``path``'s ``.lock`` file, held for the block (released if the process dies)."""

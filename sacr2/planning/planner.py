@@ -231,7 +231,6 @@ class MotionPlanner:
             waypoints = _subdivide(waypoints)
         return None
 
-
     def line(self, q_start: np.ndarray, position: np.ndarray, rotation: np.ndarray, *,
              spacing: float = 0.01) -> Plan | None:
         """A timed motion that keeps the TCP on the straight line from where it is at q_start to
@@ -255,6 +254,7 @@ class MotionPlanner:
         if not all(self.segment_free(a, b) for a, b in zip(dense[:-1], dense[1:])):
             return None
         return Plan(q=q_t, qd=qd, waypoints=path, q_goal=q, method="line")
+
 
 def _subdivide(waypoints: np.ndarray) -> np.ndarray:
     """Insert the midpoint of every segment, so a spline through them hugs the polyline."""
