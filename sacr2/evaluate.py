@@ -1,13 +1,16 @@
-"""python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false] [device=cpu]:
-measure a run's checkpoint.
+"""python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false]
+[policy=deterministic] [noise=false] [device=cpu]: measure a run's checkpoint.
 
 The agent of ``RUN_DIR/checkpoint.pt`` acts deterministically (the mean action, tanh of the
-actor's mean) for ``episodes`` episodes of the run's own task. Prints the success rate with a 95%
+actor's mean; ``policy=stochastic``: as in training, tanh(mu + sigma eps)) for ``episodes``
+episodes of the run's own task. Prints the success rate with a 95%
 Wilson confidence interval and the mean length of the successful episodes; writes
 ``RUN_DIR/eval/eval.json`` and, with ``record=true``, ``RUN_DIR/eval/eval.rrd`` (camera frames,
 TCP path and target of every episode, on an ``eval_episode`` timeline). With ``values=true`` each
 episode also gets the critic's value of every step it took, and the summary their mean by steps
-before the success (``sacr2.values``: does being farther from the success cost value?).
+before the success (``sacr2.values``: does being farther from the success cost value?). With
+``noise=true`` the summary adds the policy's noise per action dimension (``sacr2.policy_noise``) on
+the episodes' states and on the checkpoint's demo transitions.
 
 Reset seeds: episode i resets with ``EVAL_SEED_BASE + derive_seed(seed, "eval", i)``, a number in
 [2**31, 2**32). Training episodes and logged rollouts reset with ``derive_seed(...)`` < 2**31, and
@@ -37,15 +40,20 @@ from sacr2.seeding import eval_reset_seed as reset_seed
 
 Z_95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
-DEFAULTS: dict[str, Any] = {"episodes": 100, "seed": 0, "record": True, "values": False, "device": "cpu"}
+DEFAULTS: dict[str, Any] = {"episodes": 100, "seed": 0, "record": True, "values": False,
+                            "policy": "deterministic", "noise": False, "device": "cpu"}
+POLICIES = ("deterministic", "stochastic")
 RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "episodes": POSITIVE_INT,
     "seed": NON_NEGATIVE_INT,
     "record": BOOL,
     "values": BOOL,
+    "policy": (lambda v: v in POLICIES, " or ".join(POLICIES)),
+    "noise": BOOL,
     "device": (lambda v: v == "cpu" or v == "cuda" or str(v).startswith("cuda:"), "cpu, cuda or cuda:N"),
 }
-USAGE = "usage: python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false] [device=cpu]"
+USAGE = ("usage: python -m sacr2.evaluate RUN_DIR [episodes=100] [seed=0] [record=true] [values=false] "
+         "[policy=deterministic] [noise=false] [device=cpu]")
 
 
 # -- command line ------------------------------------------------------------------------------
@@ -86,7 +94,7 @@ def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, flo
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def summarise(rollouts: Sequence[Rollout], seed: int) -> dict[str, Any]:
+def summarise(rollouts: Sequence[Rollout], seed: int, policy: str = "deterministic") -> dict[str, Any]:
     n = len(rollouts)
     wins = [r for r in rollouts if r.success]
     low, high = wilson_interval(len(wins), n)
@@ -94,7 +102,8 @@ def summarise(rollouts: Sequence[Rollout], seed: int) -> dict[str, Any]:
         "episodes": n, "successes": len(wins), "success_rate": len(wins) / n,
         "ci_low": low, "ci_high": high, "confidence": 0.95, "interval": "wilson",
         "mean_success_length": float(np.mean([r.length for r in wins])) if wins else None,
-        "seed": seed, "policy": "deterministic (mean action)",
+        "seed": seed, "policy": "deterministic (mean action)" if policy == "deterministic" else
+        "stochastic (tanh(mu + sigma eps), as in training)",
         "reset_seeds": f"episode i: {EVAL_SEED_BASE} + derive_seed({seed}, 'eval', i), in [2**31, 2**32)",
         "outcomes": [{"episode": i, "reset_seed": r.reset_seed, "success": r.success, "length": r.length}
                      for i, r in enumerate(rollouts)],
@@ -143,14 +152,21 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
     rrd.unlink(missing_ok=True)  # eval/ holds the latest evaluation only: no recording of another
     env = make_env(cfg.task, render=options["record"], num_envs=1)
     agent = build_agent(state, cfg, env, options["device"])
+    demo_obs = None
+    if options["noise"]:
+        from sacr2.policy_noise import demo_observations
+
+        demo_obs = demo_observations(state.get("replay", {}))
     del state  # the replay in it can be hundreds of MB
     # Its own recording id: opened beside run.rrd, the evaluation's rollouts stay apart from training's.
     rec = Recording(rrd, f"{run_dir.name}/eval") if options["record"] else None
     rollouts = []
+    torch.manual_seed(options["seed"])  # policy=stochastic's noise: the same episodes at each call
     try:
         for i in range(options["episodes"]):
             r = rollout(env, agent, reset_seed(options["seed"], i), int(cfg.task.max_episode_steps),
-                        options["device"], render=rec is not None, end_on_success=bool(cfg.task.end_on_success))
+                        options["device"], render=rec is not None, end_on_success=bool(cfg.task.end_on_success),
+                        deterministic=options["policy"] == "deterministic")
             if rec is not None:
                 _record(rec, i, r, counters)
             r.frames.clear()  # recorded: 100 episodes of frames would be ~1 GB in memory
@@ -160,9 +176,12 @@ def evaluate(run_dir: Path, options: dict[str, Any]) -> dict[str, Any]:
         if rec is not None:
             rec.close()
     summary = {"run_dir": str(run_dir), "checkpoint": _checkpoint_info(counters),
-               **summarise(rollouts, options["seed"]), "recording": rrd.name if rec is not None else None}
+               **summarise(rollouts, options["seed"], options["policy"]),
+               "recording": rrd.name if rec is not None else None}
     if options["values"]:
         summary |= _values(agent, rollouts, summary["outcomes"])
+    if options["noise"]:
+        summary |= _noise(agent, rollouts, demo_obs, options["device"])
     (out / "eval.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 
@@ -185,6 +204,16 @@ def _values(agent, rollouts: Sequence[Rollout], outcomes: list[dict[str, Any]]) 
     return {"alpha": float(agent.alpha), "values_by_steps_to_go": profile, "value_slopes": slopes(profile)}
 
 
+def _noise(agent, rollouts: Sequence[Rollout], demo_obs, device: str) -> dict[str, Any]:
+    from sacr2.policy_noise import action_noise
+
+    own = torch.as_tensor(np.concatenate([r.obs for r in rollouts]), device=device)
+    sets = {"episodes": action_noise(agent.actor, own)}
+    if demo_obs is not None:
+        sets["demos"] = action_noise(agent.actor, demo_obs.to(device))
+    return {"noise": sets}
+
+
 def _checkpoint_info(counters: dict[str, Any]) -> dict[str, Any]:
     return {k: counters[k] for k in ("updates", "env_steps", "episodes", "finished") if k in counters}
 
@@ -204,6 +233,11 @@ def report(summary: dict[str, Any]) -> str:
                      + (", ".join(f"k={r['steps_to_go']} {r['mean']:.1f}" for r in rows) or "- (fewer than 3)"))
         lines.append("its change per step farther from the success (least squares): " + ", ".join(
             f"k={k} {'-' if v is None else f'{v:+.2f}'}" for k, v in summary["value_slopes"].items()))
+    for where, n in summary.get("noise", {}).items():
+        lines.append(f"policy noise on the {where}' {n['states']} states, per action dimension "
+                     f"(entropy {n['entropy']:.2f}):")
+        for name in ("mean_abs", "spread", "entropy_share"):
+            lines.append(f"  {name:<13} " + " ".join(f"{v:6.2f}" for v in n[name]))
     return "\n".join(lines)
 
 

@@ -109,6 +109,7 @@ KEYS: dict[str, Key] = {
     "algo.nstep.enabled": Key(BOOL, "nstep"),
     "algo.nstep.n": Key(POSITIVE_INT),
     "algo.nstep.weight": Key(NON_NEGATIVE, "nstep_weight"),
+    "algo.nstep.demos_only": Key(BOOL, "nstep_demos_only", older=False),
     "algo.bc.enabled": Key(BOOL, "bc"),
     "algo.bc.weight": Key(NON_NEGATIVE, "bc_weight"),
     "algo.bc.q_filter": Key(BOOL, "q_filter"),

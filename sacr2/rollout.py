@@ -25,8 +25,9 @@ class Rollout:
 
 
 def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool,
-            end_on_success: bool = True) -> Rollout:
-    """One deterministic episode from a seeded reset; frames only when ``render``. It ends at the
+            end_on_success: bool = True, deterministic: bool = True) -> Rollout:
+    """One episode from a seeded reset, acting with the mean action (``deterministic``) or, as in
+    training, a sample of the policy; frames only when ``render``. It ends at the
     env's termination (its success) or time limit; with ``end_on_success=False`` (ManiSkill's
     setting, ``task.end_on_success``) at the time limit only."""
     from sacr2.task_registry import scene_points
@@ -44,7 +45,7 @@ def rollout(env, agent, seed: int, max_steps: int, device: str, render: bool,
 
     for length in range(1, max_steps + 1):
         look()
-        action = agent.act(obs.float().to(device), deterministic=True).cpu()
+        action = agent.act(obs.float().to(device), deterministic=deterministic).cpu()
         seen.append(obs[0].float().cpu().numpy())
         taken.append(action[0].numpy())
         obs, reward, term, trunc, info = env.step(action)

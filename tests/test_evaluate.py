@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 
 from sacr2.config import ConfigError
 from sacr2.evaluate import EVAL_SEED_BASE, main, parse_args, reset_seed, wilson_interval
@@ -123,10 +124,46 @@ def test_a_folder_without_a_checkpoint_is_refused_in_one_line(tmp_path):
     assert not (tmp_path / "not_a_run" / "eval").exists()
 
 
+def test_policy_stochastic_acts_with_the_noise_and_noise_true_reports_it(run_dir, recorded):
+    from sacr2.envs import make_env
+    from sacr2.evaluate import build_agent, load_run
+    from sacr2.rollout import rollout
+
+    _, first = recorded
+    try:
+        assert main([str(run_dir), "episodes=2", "record=false", "policy=stochastic", "noise=true"]) == 0
+        ev = json.loads((run_dir / "eval" / "eval.json").read_text())
+        assert main([str(run_dir), "episodes=2", "record=false", "policy=stochastic"]) == 0
+        again = json.loads((run_dir / "eval" / "eval.json").read_text())
+    finally:  # later tests of this module read the recorded evaluation
+        (run_dir / "eval" / "eval.json").write_text(json.dumps(first))
+    assert ev["policy"].startswith("stochastic") and first["policy"].startswith("deterministic")
+    assert [o["reset_seed"] for o in ev["outcomes"]] == [o["reset_seed"] for o in first["outcomes"][:2]]
+    assert again["outcomes"] == ev["outcomes"]  # the noise is seeded
+    noise = ev["noise"]["episodes"]
+    assert noise["states"] == sum(o["length"] for o in ev["outcomes"])
+    assert len(noise["spread"]) == len(noise["entropy_share"]) == len(noise["mean_abs"])
+    assert all(0 < s < 1 for s in noise["spread"])
+    assert "demos" not in ev["noise"]  # algo=sac: the replay holds no demo
+    # from the same reset, the stochastic action is not the mean action, the deterministic one is
+    state, cfg = load_run(run_dir)
+    env = make_env(cfg.task, render=False, num_envs=1)
+    agent = build_agent(state, cfg, env, "cpu")
+    try:
+        r_det = rollout(env, agent, reset_seed(0, 0), 2, "cpu", render=False)
+        r_sto = rollout(env, agent, reset_seed(0, 0), 2, "cpu", render=False, deterministic=False)
+    finally:
+        env.close()
+    mean0 = agent.act(torch.as_tensor(r_det.obs[:1]), deterministic=True).numpy()[0]
+    assert (r_det.obs[0] == r_sto.obs[0]).all() and (r_det.action[0] == mean0).all()
+    assert not (r_sto.action[0] == mean0).any()
+
+
 @pytest.mark.parametrize("argv, message", [
     (["RUN", "episode=5"], "episode is not an option of sacr2.evaluate; the nearest is episodes"),
     (["RUN", "episodes=0"], "episodes=0 is invalid: expected a positive integer"),
     (["RUN", "record=maybe"], "record='maybe' is invalid: expected true or false"),
+    (["RUN", "policy=random"], "policy='random' is invalid: expected deterministic or stochastic"),
     (["episodes=5"], "expected one RUN_DIR, got 0"),
 ])
 def test_bad_options_are_refused(argv, message, capsys):
@@ -139,7 +176,7 @@ def test_bad_options_are_refused(argv, message, capsys):
 def test_options_override_the_defaults():
     path, options = parse_args(["seed=3", "RUN", "record=false", "episodes=7"])
     assert (path, options) == (Path("RUN"), {"episodes": 7, "seed": 3, "record": False, "values": False,
-                                             "device": "cpu"})
+                                             "policy": "deterministic", "noise": False, "device": "cpu"})
 
 
 def test_reset_seeds_are_disjoint_from_training_rollouts_and_demos():

@@ -26,6 +26,8 @@ algo:
     enabled: false          # L_n (SACfD), eq. 7
     n: 5                    # paper sec. 6
     weight: 1.0             # lambda_n, paper sec. 6
+    demos_only: false       # L_n on the batch's demo samples only (the paper: on all of them); the
+                            # screen's test of why L_n slows RLPD (docs/learners.md)
   bc:
     enabled: false          # L_BC (SACBC), eq. 8-9, on demo samples
     weight: 2.0             # lambda_BC, paper sec. 6

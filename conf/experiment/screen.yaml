@@ -17,7 +17,7 @@ budget:
 hydra:
   sweeper:
     params:
-      variant: rlpd_low_alpha_floor,rlpd_low_alpha_nstep,rlpd_low_alpha_bc,rlpd_low_alpha_pretrain
+      variant: rlpd_low_alpha_floor,rlpd_low_alpha_nstep,rlpd_low_alpha_bc,rlpd_low_alpha_pretrain,rlpd_low_alpha_pretrain_floor
       seed: 0,1
   sweep:
     dir: multirun/screen

@@ -112,9 +112,17 @@ def tanh_gaussian_apply(params: list[Tensor] | tuple[Tensor, ...], obs: Tensor,
     mu, log_std = F.linear(h, weights[-1], biases[-1]).chunk(2, dim=-1)
     log_std = log_std.clamp(LOG_STD_MIN, LOG_STD_MAX)
     u = mu + log_std.exp() * eps
-    log_prob = (-0.5 * eps.pow(2) - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
-    log_prob = log_prob - (2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))).sum(-1)
+    gaussian, log_jacobian = tanh_gaussian_log_prob_terms(eps, log_std, u)
+    log_prob = gaussian.sum(-1)
+    log_prob = log_prob - log_jacobian.sum(-1)
     return torch.tanh(u), log_prob, torch.tanh(mu)
+
+
+def tanh_gaussian_log_prob_terms(eps: Tensor, log_std: Tensor, u: Tensor) -> tuple[Tensor, Tensor]:
+    """The two per-dimension terms of log pi(a|s) (paper eq. 5's sample, a = tanh(u), u = mu + sigma eps):
+    log N(eps_i; 0, 1) - log sigma_i, and the tanh's log-Jacobian log(1 - tanh(u_i)^2).
+    log pi(a|s) = sum_i (first_i - second_i); kept apart so a reader can see each dimension's share."""
+    return -0.5 * eps.pow(2) - log_std - 0.5 * math.log(2 * math.pi), 2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))
 
 
 class TanhGaussianActor(nn.Module):

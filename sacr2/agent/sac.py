@@ -35,6 +35,7 @@ class SACConfig:
     l2: float = 0.0
     nstep: bool = False
     nstep_weight: float = 1.0  # lambda_n
+    nstep_demos_only: bool = False  # L_n on the batch's demo samples only (zero weight on the agent's)
     bc: bool = False
     bc_weight: float = 2.0  # lambda_BC
     q_filter: bool = False
@@ -103,7 +104,8 @@ class SACAgent(torch.nn.Module):
         return UpdateSpec(
             critic_groups=self._critic_state.groups(list(self.critic.params())),
             actor_groups=self._actor_alpha_state.groups([*self.actor.params(), self.log_alpha]),
-            tau=cfg.tau, nstep=cfg.nstep, nstep_weight=cfg.nstep_weight, bc=cfg.bc, bc_weight=cfg.bc_weight,
+            tau=cfg.tau, nstep=cfg.nstep, nstep_weight=cfg.nstep_weight,
+            nstep_demos_only=cfg.nstep and cfg.nstep_demos_only, bc=cfg.bc, bc_weight=cfg.bc_weight,
             q_filter=cfg.q_filter, actor_term=cfg.actor_term, target_entropy=self.target_entropy,
             value_floor=cfg.value_floor, value_ceiling=cfg.value_ceiling, layer_norm=cfg.layer_norm,
             actor_q=cfg.actor_q, entropy_backup=cfg.entropy_backup, target_subset=subset)
@@ -141,7 +143,7 @@ class SACAgent(torch.nn.Module):
         cfg = self.cfg
         keys = ["obs", "action", "weight", "next_obs", "reward", "discount"]
         keys += ["nstep_obs", "nstep_return", "nstep_discount"] if cfg.nstep else []
-        keys += ["is_demo"] if cfg.bc else []
+        keys += ["is_demo"] if cfg.bc or (cfg.nstep and cfg.nstep_demos_only) else []
         keys += ["mc_return"] if cfg.value_floor else []
         self._args = ([p.detach() for p in self.critic.params()], [p.detach() for p in self.critic_target.params()],
                       [p.detach() for p in self.actor.params()], self.log_alpha.detach(),

@@ -39,6 +39,7 @@ class UpdateSpec:
     tau: float
     nstep: bool
     nstep_weight: float
+    nstep_demos_only: bool
     bc: bool
     bc_weight: float
     q_filter: bool
@@ -88,11 +89,11 @@ def make_update(spec: UpdateSpec) -> Callable:
     """
     # The spec's values as plain closure variables, as dynamo guards them most cheaply (an
     # attribute of a captured object costs a guard walk at every call).
-    (critic_groups, actor_groups, tau, nstep, nstep_weight, bc, bc_weight, use_q_filter, want_term, target_entropy,
-     floor, ceiling, layer_norm, actor_q, entropy_backup) = (
-        spec.critic_groups, spec.actor_groups, spec.tau, spec.nstep, spec.nstep_weight, spec.bc, spec.bc_weight,
-        spec.q_filter, spec.actor_term, spec.target_entropy, spec.value_floor, spec.value_ceiling, spec.layer_norm,
-        spec.actor_q, spec.entropy_backup)
+    (critic_groups, actor_groups, tau, nstep, nstep_weight, nstep_demos_only, bc, bc_weight, use_q_filter, want_term,
+     target_entropy, floor, ceiling, layer_norm, actor_q, entropy_backup) = (
+        spec.critic_groups, spec.actor_groups, spec.tau, spec.nstep, spec.nstep_weight, spec.nstep_demos_only,
+        spec.bc, spec.bc_weight, spec.q_filter, spec.actor_term, spec.target_entropy, spec.value_floor,
+        spec.value_ceiling, spec.layer_norm, spec.actor_q, spec.entropy_backup)
 
     def critic(params, obs, action):
         return ensemble_critic_apply(params, obs, action, layer_norm)
@@ -126,10 +127,13 @@ def make_update(spec: UpdateSpec) -> Callable:
             y1 = L.value_ceiling(y1, ceiling)
             yn = L.value_ceiling(yn, ceiling) if nstep else None
 
+        # L_n's per-sample weights: with nstep_demos_only, none on the agent's samples
+        weight_n = weight * batch["is_demo"].to(weight.dtype) if nstep_demos_only else weight
+
         def critic_objective(params):
             q = critic(params, obs, action)
             l1 = L.critic_loss(q, y1, weight)                         # eq. 4
-            ln = L.critic_loss(q, yn, weight) if nstep else None    # L_n
+            ln = L.critic_loss(q, yn, weight_n) if nstep else None  # L_n
             aux = {"l1": l1, "q": q} | ({"ln": ln} if nstep else {})
             return L.total_critic_loss(l1, ln, nstep_weight), aux   # eq. 7
 

@@ -178,8 +178,9 @@ def _learner_panels(task: dict, where: str) -> list[Panel]:
 
 def _screen_panels() -> list[Panel]:
     """The lead-learner screen on the grasp (+experiment=screen; docs/learners.md): RLPD with its
-    temperature from 0.01 and each change alone, SAC+Demo* with RLPD's critics, and SAC+Demo*
-    itself. The reference is the screen's base. Success against env steps, and against updates."""
+    temperature from 0.01, each change alone and the best two combined, SAC+Demo* with RLPD's
+    critics, and SAC+Demo* itself. The reference is the screen's base. Success against env steps,
+    and against updates."""
     base = {**RLPD_WALLTIME, **PICK, "algo.init_alpha": 0.01, "algo.value_floor": False, "algo.random_steps": 5000,
             "algo.pretrain_updates": 0}
     star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}
@@ -190,6 +191,8 @@ def _screen_panels() -> list[Panel]:
                Member("+ 1000 random steps", {**base, "algo.random_steps": 1000}),
                Member("+ 3000 pre-training updates", {**base, "algo.pretrain_updates": 3000}),
                Member("+ 1 update per env step", {**base, "algo.updates_per_round": 32}),
+               Member("+ pre-training + value floor",
+                      {**base, "algo.pretrain_updates": 3000, "algo.value_floor": True}),
                Member("SAC+Demo*", star),
                Member("SAC+Demo*, RLPD's LayerNorm critics", {**star, "algo.layer_norm": True}))
     return [Panel("Success, the grasp", members, reference=members[0].name),

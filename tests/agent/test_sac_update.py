@@ -129,3 +129,44 @@ def test_q_filter_clones_only_the_demo_actions_the_critic_prefers(q_filter):
     others = 0.5 ** 2 + 0.3 ** 2 + 0.2 ** 2 + 0.9 ** 2        # a_0 = -0.5 and -0.2: Q below it
     expected = preferred / 4 if q_filter else (preferred + others) / 4
     assert float(result.metrics["loss/bc"]) == pytest.approx(expected, rel=1e-5)
+
+
+@pytest.mark.parametrize("compile", [False, True])
+def test_nstep_demos_only_ignores_the_agents_nstep_targets(compile):
+    """algo.nstep.demos_only: L_n weighs the demo samples only. The agent's rows' n-step returns
+    then cannot move the critic (an update with them set to 1000 leaves it bit for bit as with the
+    originals), while the demo rows' still do; the reported L_n is eq. 4 over the demo rows, with
+    zero for the rest, computed here from the saved critic and the replayed noise."""
+    cfg = dict(actor_hidden=[8], critic_hidden=[8, 8], nstep=True, nstep_demos_only=True, init_alpha=0.3,
+               compile=compile)
+    torch.manual_seed(0)
+    start = SACAgent(3, 2, SACConfig(**cfg))
+    batch = _batch()
+    demo = batch["is_demo"]
+
+    def critic_after(b, **change):
+        agent = copy.deepcopy(start)
+        agent.cfg = SACConfig(**(cfg | change))
+        torch.manual_seed(1)
+        result = agent.update(b)
+        return [p.detach().clone() for p in agent.critic.parameters()], result
+
+    base, result = critic_after(batch)
+    agent_rows = dict(batch, nstep_return=torch.where(demo, batch["nstep_return"], torch.tensor(1000.0)))
+    demo_rows = dict(batch, nstep_return=torch.where(demo, torch.tensor(1000.0), batch["nstep_return"]))
+    assert all(torch.equal(a, b) for a, b in zip(base, critic_after(agent_rows)[0]))
+    assert not all(torch.equal(a, b) for a, b in zip(base, critic_after(demo_rows)[0]))
+    # the paper's L_n (every sample) is moved by the agent's rows
+    assert not all(torch.equal(a, b) for a, b in zip(critic_after(batch, nstep_demos_only=False)[0],
+                                                      critic_after(agent_rows, nstep_demos_only=False)[0]))
+
+    torch.manual_seed(1)
+    with torch.no_grad():
+        n = batch["obs"].shape[0]
+        a2, logp2 = start.actor.sample(torch.cat([batch["next_obs"], batch["nstep_obs"]]))
+        v = critic_ref(start.critic_target, batch["nstep_obs"], a2[n:]).min(0).values - 0.3 * logp2[n:]
+        yn = batch["nstep_return"] + batch["nstep_discount"] * v
+        q = critic_ref(start.critic, batch["obs"], batch["action"])
+        w = batch["weight"] * demo.float()
+        ln = sum((w * (q[e] - yn) ** 2).mean() for e in range(2))
+    assert float(result.metrics["loss/critic_nstep"]) == pytest.approx(float(ln), rel=1e-5)
