@@ -1,0 +1,8 @@
+- variant=sac_demo_star_rlpd_critics
+- seed=1
+- +experiment=screen
+- budget.updates=64500
+- eval.every=10000
+- eval.episodes=50
+- algo.compile=True
+- logger.rollout_every=2000
