@@ -4,9 +4,9 @@
 # SAC+Demo* with RLPD's critics the other way round; seeds 0 and 1, to 130k env steps.
 # The base's own 130k are the first 62500 updates of docs/results/runs/pick_rlpd_init_alpha_full
 # (RLPD has no schedule that depends on the budget), so it is not run again.
-# 130k env steps = 5000 random + 62500 updates x 2 env steps. Three variants pace otherwise and need
+# 130k env steps = 5000 random + 62500 updates x 2 env steps. Four variants pace otherwise and need
 # their own budget.updates: rlpd_low_alpha_random1000 and sac_demo_star_rlpd_critics 64500
-# ((130000 - 1000) / 2), rlpd_low_alpha_utd1 125000 ((130000 - 5000) x 1).
+# ((130000 - 1000) / 2), rlpd_low_alpha_utd1 and rlpd_low_alpha_utd1_pretrain 125000 ((130000 - 5000) x 1).
 # python -m sacr2 -m +experiment=screen variant=rlpd_low_alpha_floor seed=0,1
 defaults:
   - override /task: pick
@@ -17,7 +17,7 @@ budget:
 hydra:
   sweeper:
     params:
-      variant: rlpd_low_alpha_floor,rlpd_low_alpha_nstep,rlpd_low_alpha_bc,rlpd_low_alpha_pretrain,rlpd_low_alpha_pretrain_floor
+      variant: rlpd_low_alpha_floor,rlpd_low_alpha_nstep,rlpd_low_alpha_bc,rlpd_low_alpha_pretrain
       seed: 0,1
   sweep:
     dir: multirun/screen

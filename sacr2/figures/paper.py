@@ -191,8 +191,8 @@ def _screen_panels() -> list[Panel]:
                Member("+ 1000 random steps", {**base, "algo.random_steps": 1000}),
                Member("+ 3000 pre-training updates", {**base, "algo.pretrain_updates": 3000}),
                Member("+ 1 update per env step", {**base, "algo.updates_per_round": 32}),
-               Member("+ pre-training + value floor",
-                      {**base, "algo.pretrain_updates": 3000, "algo.value_floor": True}),
+               Member("+ 1 update per env step + pre-training",
+                      {**base, "algo.updates_per_round": 32, "algo.pretrain_updates": 3000}),
                Member("SAC+Demo*", star),
                Member("SAC+Demo*, RLPD's LayerNorm critics", {**star, "algo.layer_norm": True}))
     return [Panel("Success, the grasp", members, reference=members[0].name),
