@@ -29,11 +29,12 @@ SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
 LEARNERS = {"rlpd", "pick_rlpd", "pick_rlpd_ms"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
 SCREENS = {"screen"}  # the lead-learner screen: seeds 0 and 1 of each change (docs/learners.md)
+LEADS = {"lead", "pick_lead"}  # the screen's lead learner at 4 seeds on the reach and the grasp
 CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | CHECKS
+    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | LEADS | CHECKS
 
 
 def test_portable_is_sota_b1s_first_20k_env_steps_in_portable_mode():
@@ -136,6 +137,25 @@ def test_variants_change_only_what_they_name():
     # SACR2 without demos is SAC plus relabelling, nothing else
     assert _algo_but(nodemo, "rewards.scheme", "name") == _algo_but(sac, "rewards.scheme", "name")
     assert nodemo.buffer == sac.buffer
+
+
+def test_the_lead_is_the_screens_combination_at_the_papers_env_steps_with_evaluation():
+    screen = _compose("+experiment=screen", "variant=rlpd_low_alpha_utd1_pretrain", "budget.updates=125000")
+    base = _compose("+experiment=screen", "variant=rlpd_walltime_low_alpha")
+    for name, task in (("lead", "ReachTarget-v1"), ("pick_lead", "PickCube-v1")):
+        run = _compose(f"+experiment={name}", f"variant={run_variant(name)}")
+        assert run.task.id == task and (run.eval.every, run.eval.episodes) == (10000, 50)
+        # 5000 random steps, then 1 update per env step to the paper's 261k
+        assert run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round == 261000
+        assert _algo_but(run) == _algo_but(screen)
+    # the combination: the base at 1 update per env step, with 3000 pre-training updates
+    assert (screen.algo.updates_per_round, screen.algo.pretrain_updates) == (32, 3000)
+    assert _algo_but(screen, "updates_per_round", "pretrain_updates") == _algo_but(base, "updates_per_round",
+                                                                                    "pretrain_updates")
+
+
+def run_variant(name: str) -> str:
+    return _compose(f"+experiment={name}").hydra.sweeper.params.variant
 
 
 def test_the_value_floor_extension_is_sac_demo_star_with_the_floor_on_both_demo_sets():

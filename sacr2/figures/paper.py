@@ -40,6 +40,8 @@ def _positive(v) -> bool:
 # The paper's setting (an episode ends at its success): every record made before the key reads so.
 REACH = {"task.id": "ReachTarget-v1", "task.end_on_success": True}
 PICK = {"task.id": "PickCube-v1", "task.end_on_success": True}
+STACK = {"task.id": "StackCube-v1", "task.end_on_success": True}
+PEG = {"task.id": "PegInsertionSide-v1", "task.end_on_success": True}
 # SAC+Demo (paper sec. 5): demos in one buffer, PER, 3000 pre-training updates on 200 demos. The
 # 200 is not matched: budget=smoke shrinks it (to 20), and the budget is free; the pre-training
 # ablations, which set other counts, name theirs.
@@ -199,6 +201,24 @@ def _screen_panels() -> list[Panel]:
             Panel("Success against updates, the grasp", members, "updates")]
 
 
+def _task_panels() -> list[Panel]:
+    """Which learner on each of the four tasks (docs/tasks.md, docs/learners.md): SAC+Demo* (the
+    paper's best, the reference), RLPD with its temperature from 0.01 (variant=rlpd_walltime_low_alpha)
+    and the screen's lead, the same at 1 update per env step with 3000 pre-training updates
+    (variant=rlpd_low_alpha_utd1_pretrain). One panel per task, success against env steps; each
+    panel gets its learners table."""
+    rlpd = {**RLPD_WALLTIME, "algo.init_alpha": 0.01, "algo.value_floor": False, "algo.random_steps": 5000}
+    panels = []
+    for task, where in ((REACH, "reach"), (PICK, "grasp"), (STACK, "stack"), (PEG, "insertion")):
+        members = (Member(f"SAC+Demo*, {where}", {**SAC_DEMO_STAR, **PAPER_DEMOS, **task, "algo.value_floor": False}),
+                   Member(f"RLPD, alpha from 0.01, {where}", {**rlpd, **task, "algo.updates_per_round": 16,
+                                                              "algo.pretrain_updates": 0}),
+                   Member(f"the lead (RLPD from 0.01, 1 update per env step, pre-training), {where}",
+                          {**rlpd, **task, "algo.updates_per_round": 32, "algo.pretrain_updates": 3000}))
+        panels.append(Panel(f"Success, the {where}", members, reference=members[0].name))
+    return panels
+
+
 def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
     SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace;
@@ -262,6 +282,9 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     # the two tasks' best learners (+experiment=screen; docs/learners.md, the lead-learner screen).
     PaperFigure("screen", "The lead-learner screen on the grasp: RLPD from alpha 0.01, one change at a time",
                 tuple(_screen_panels())),
+    # Not a paper figure: which learner on each task (docs/tasks.md; README, which learner).
+    PaperFigure("tasks", "Which learner on each task: SAC+Demo*, RLPD from alpha 0.01 and the lead",
+                tuple(_task_panels())),
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}
