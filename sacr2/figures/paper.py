@@ -180,16 +180,21 @@ def _learner_panels(task: dict, where: str) -> list[Panel]:
 
 def _screen_panels() -> list[Panel]:
     """The lead-learner screen on the grasp (+experiment=screen; docs/learners.md): RLPD with its
-    temperature from 0.01, each change alone and the best two combined, SAC+Demo* with RLPD's
-    critics, and SAC+Demo* itself. The reference is the screen's base. Success against env steps,
-    and against updates."""
+    temperature from 0.01, each change alone and the best two combined, the probes of L_n and
+    L_BC, SAC+Demo* with RLPD's critics, and SAC+Demo* itself. The reference is the screen's base.
+    Success against env steps, and against updates."""
     base = {**RLPD_WALLTIME, **PICK, "algo.init_alpha": 0.01, "algo.value_floor": False, "algo.random_steps": 5000,
             "algo.pretrain_updates": 0}
     star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **PICK}
+    nstep = {"algo.nstep.enabled": True, "algo.nstep.n": 5, "algo.nstep.demos_only": False}  # the paper's L_n
+    bc = {"algo.bc.enabled": True, "algo.bc.weight": 2.0}  # the paper's L_BC
     members = (Member("RLPD, alpha from 0.01 (the base)", base),
                Member("+ value floor", {**base, "algo.value_floor": True}),
-               Member("+ L_n", {**base, "algo.nstep.enabled": True}),
-               Member("+ L_BC", {**base, "algo.bc.enabled": True}),
+               Member("+ L_n", {**base, **nstep}),
+               Member("+ L_n on the demos only", {**base, **nstep, "algo.nstep.demos_only": True}),
+               Member("+ L_n, n = 2", {**base, **nstep, "algo.nstep.n": 2}),
+               Member("+ L_BC", {**base, **bc}),
+               Member("+ L_BC, lambda_BC = 0.02", {**base, **bc, "algo.bc.weight": 0.02}),
                Member("+ 1000 random steps", {**base, "algo.random_steps": 1000}),
                Member("+ 3000 pre-training updates", {**base, "algo.pretrain_updates": 3000}),
                Member("+ 1 update per env step", {**base, "algo.updates_per_round": 32}),
