@@ -143,7 +143,7 @@ class SACAgent(torch.nn.Module):
         cfg = self.cfg
         keys = ["obs", "action", "weight", "next_obs", "reward", "discount"]
         keys += ["nstep_obs", "nstep_return", "nstep_discount"] if cfg.nstep else []
-        keys += ["is_demo"] if cfg.bc or (cfg.nstep and cfg.nstep_demos_only) else []
+        keys += ["is_demo"] if cfg.bc or spec.nstep_demos_only else []
         keys += ["mc_return"] if cfg.value_floor else []
         self._args = ([p.detach() for p in self.critic.params()], [p.detach() for p in self.critic_target.params()],
                       [p.detach() for p in self.actor.params()], self.log_alpha.detach(),
