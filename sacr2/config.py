@@ -150,6 +150,9 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
         raise ConfigError(f"eval.episodes=0 is invalid with eval.every={cfg.eval.every}: expected a positive "
                           "number of episodes (or eval.every=0 to switch evaluation off)")
     _check_num_envs(cfg.task)
+    if cfg.demo.get("hold", False) and cfg.task.end_on_success:
+        raise ConfigError("demo.hold=true is invalid with task.end_on_success=true: a demo that holds its pose "
+                          "past its success needs episodes that go on after success (task.end_on_success=false)")
     if cfg.demo.get("source") == "planner" and cfg.task.id not in _planned_tasks():
         raise ConfigError(f"demo.source=planner: the motion planner plans demos for "
                           f"{', '.join(_planned_tasks())}, not task.id={cfg.task.id}; use demo=none, "

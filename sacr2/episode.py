@@ -67,7 +67,8 @@ def as_continuing(episode: Episode) -> Episode:
 
 
 def mean_length(episodes: list[Episode]) -> float:
-    """The mean number of transitions per episode (SACR2's N when the episodes are the demos)."""
+    """The mean number of transitions per episode up to its first success (SACR2's N when the
+    episodes are the demos): an episode's length where it ends at its success, or has none."""
     if not episodes:
         raise ValueError("no episodes: their mean length is undefined")
-    return sum(len(e) for e in episodes) / len(episodes)
+    return sum(len(e) if e.first_success is None else e.first_success + 1 for e in episodes) / len(episodes)

@@ -148,6 +148,7 @@ KEYS: dict[str, Key] = {
     "demo.ratio": Key(Rule(lambda v: NUMBER.check(v) and 0 <= v < 1, "a number in [0, 1)")),
     "demo.seed": Key(NON_NEGATIVE_INT),
     "demo.keep_failures": Key(BOOL, where=PLANNED),
+    "demo.hold": Key(BOOL, optional=True),    # planned demos only; absent: false (records before it)
     "demo.max_attempts": Key(or_null(POSITIVE_INT), where=PLANNED),
     "demo.planner.ik_tol": Key(POSITIVE, where=PLANNED),
     "demo.planner.ik_iters": Key(POSITIVE_INT, where=PLANNED),

@@ -251,6 +251,24 @@ def test_loader_builds_demo_episodes(demos, demo_file, env) -> None:
     assert mean_demo_length(demos) == pytest.approx(meta["sacr2"]["mean_length"])
 
 
+def test_held_demos_are_the_same_demos_run_on_to_the_time_limit(demos, env, tmp_path) -> None:
+    """demo.hold: the same seeds and plans as the default demos, with the arm holding its last
+    point past the success; the reach stays solved, so every step from the first success pays R."""
+    n, limit, R = 3, int(TASK.max_episode_steps), float(TASK.success_reward)
+    path = tmp_path / "held.h5"
+    stats = generate_demos(demo_cfg(count=n, hold=True), TASK, path)
+    held = load_demos(path, env=env)
+    assert len(held) == n and stats.lengths == [len(d) for d in demos[:n]]  # steps to the success
+    for h, d in zip(held, demos[:n]):
+        S = len(d) - 1  # the default demo ends at its success, after transition S
+        assert len(h) == limit and h.first_success == S and h.success and h.success_at_end
+        assert h.truncated and not h.terminated  # it ends at its time limit
+        assert torch.equal(h.action[: S + 1], d.action) and torch.allclose(h.obs[: S + 1], d.obs, atol=1e-6)
+        assert h.reward.tolist() == [0.0] * S + [R] * (limit - S)
+    assert mean_demo_length(held) == pytest.approx(mean_demo_length(demos[:n]))  # SACR2's N: to the success
+    assert default_demo_path(demo_cfg(hold=True), TASK).stem == default_demo_path(demo_cfg(), TASK).stem + "_hold"
+
+
 def test_loader_recomputes_obs_and_rewards_when_the_file_has_none(demo_file, demos, env, tmp_path) -> None:
     bare = tmp_path / "bare.h5"
     shutil.copy(demo_file, bare)

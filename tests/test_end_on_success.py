@@ -10,7 +10,7 @@ import torch
 
 from sacr2.collect import EpisodeCollector
 from sacr2.demos import reset_to_demo
-from sacr2.episode import Episode, as_continuing
+from sacr2.episode import Episode, as_continuing, mean_length
 from sacr2.figures.lengths import final_success_length
 from sacr2.replay.nstep import episode_transitions
 from sacr2.replay.rewards import sacr2_rewards
@@ -102,6 +102,10 @@ def test_sacr2_relabels_the_steps_before_the_first_success_not_before_the_time_l
     demo = as_continuing(episode([0, 0, 0, R], success=True, terminated=True, is_demo=True))
     assert sacr2_rewards(demo, b, n).tolist() == [b, b, b, R]
     assert sacr2_rewards(episode([0, 0, 0], success=False), b, n).tolist() == [0, 0, 0]
+    # a demo that holds its success to the time limit (demo.hold): b before the success only
+    held = episode([0, 0, R, R, R], success=True, first_success=2, is_demo=True)
+    assert sacr2_rewards(held, b, n).tolist() == [b, b, R, R, R]
+    assert mean_length([held, demo]) == (3 + 4) / 2  # SACR2's N counts the steps to the success
 
 
 def test_targets_run_across_the_success_and_the_floor_is_a_lower_bound():

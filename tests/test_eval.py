@@ -82,8 +82,9 @@ def test_a_default_run_records_success_at_end_and_success_step(runs):
     (["eval.every=100", "eval.episodes=0"], "eval.episodes=0 is invalid with eval.every=100"),
     (["eval.every=-5"], "eval.every=-5 is invalid"),
     (["task.num_envs=100000"], "task.num_envs=100000 is invalid here"),
+    (["demo.hold=true"], "demo.hold=true is invalid with task.end_on_success=true"),
 ])
-def test_bad_evaluation_or_env_count_is_one_line(args, needle, tmp_path):
+def test_bad_evaluation_env_count_or_held_demos_is_one_line(args, needle, tmp_path):
     proc = run_cli(*args, "budget=smoke", f"hydra.run.dir={tmp_path / 'run'}", cwd=ROOT, timeout=120)
     assert proc.returncode == 2 and needle in proc.stderr, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr

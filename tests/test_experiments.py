@@ -27,7 +27,7 @@ HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ab
                  "value_floor", "value_floor_fast"}
 SECOND_TASK = {"pick", "pick_floor"}
 INTERVENTIONS = {"pretrain_ceiling"}  # docs/results.md, fig. 2
-LEARNERS = {"rlpd", "pick_rlpd", "pick_rlpd_ms"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
+LEARNERS = {"rlpd", "pick_rlpd", "pick_rlpd_ms", "pick_rlpd_ms_hold"}  # which learner to use with demos: RLPD beside SAC+Demo* (tests/test_rlpd.py)
 SCREENS = {"screen"}  # the lead-learner screen: seeds 0 and 1 of each change (docs/learners.md)
 LEADS = {"lead", "pick_lead"}  # the screen's lead learner at 4 seeds on the reach and the grasp
 CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
@@ -152,6 +152,16 @@ def test_the_lead_is_the_screens_combination_at_the_papers_env_steps_with_evalua
     assert (screen.algo.updates_per_round, screen.algo.pretrain_updates) == (32, 3000)
     assert _algo_but(screen, "updates_per_round", "pretrain_updates") == _algo_but(base, "updates_per_round",
                                                                                     "pretrain_updates")
+
+
+def test_the_held_demo_runs_are_maniskills_setting_with_only_the_demos_held():
+    held = _compose("+experiment=pick_rlpd_ms_hold", "variant=rlpd_walltime_low_alpha")
+    ref = _compose("+experiment=pick_rlpd_ms", "variant=rlpd_walltime_low_alpha")
+    assert held.demo.hold is True and ref.demo.hold is False and held.task.end_on_success is False
+    for node in ("algo", "task", "eval", "budget", "buffer"):
+        assert OmegaConf.to_container(held[node]) == OmegaConf.to_container(ref[node]), node
+    assert {**OmegaConf.to_container(held.demo), "hold": False} == OmegaConf.to_container(ref.demo)
+    assert held.hydra.sweep.dir != ref.hydra.sweep.dir  # its runs never share a folder with the reference's
 
 
 def run_variant(name: str) -> str:

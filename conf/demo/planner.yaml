@@ -9,6 +9,8 @@ initial: 200        # paper sec. 5: the buffer is "initially filled with 200 dem
 ratio: 0.1          # paper sec. 5: "kept thereafter at a ratio of 10% demonstration data"
 seed: 0             # draws the demos' episode seeds (targets) and seeds IK restarts / OMPL
 keep_failures: false  # true: also record episodes that did not succeed
+hold: false         # true: each demo holds its last pose past its success to the time limit, as every
+                    # episode runs in ManiSkill's setting (needs task.end_on_success=false; docs/learners.md)
 max_attempts: null  # null: 2 * count + 10 planning attempts at most
 planner:
   ik_tol: 0.001         # m, TCP-to-ball-centre distance of the IK goal

@@ -56,7 +56,8 @@ def record(request: DemoRequest, path: Path | str, *, progress: bool = False) ->
         try:
             script = request.script(request.planner, request.task, request.robot_base_pos)
             stats = record_demos(env, script, params["count"], params["seed"], max_attempts=request.max_attempts,
-                                 keep_failures=params["keep_failures"], progress=progress)
+                                 keep_failures=params["keep_failures"], hold=bool(params.get("hold", False)),
+                                 progress=progress)
         finally:
             env.close()  # writes the json (RecordEpisode)
     except BaseException:

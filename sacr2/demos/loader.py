@@ -130,19 +130,21 @@ def _episode(path: Path, name: str, g, ep: Mapping[str, Any], base, obs_dim: int
         if flags.shape != (T,):
             raise DemoFileError(path, f"{name} success has shape {flags.shape}, expected [{T}]")
         obs, rewards = file_obs, flags.astype(np.float32) * reward_scale
-        success = bool(flags[-1])
         fail = bool(np.asarray(g["fail"][()])[-1]) if "fail" in g else False
     else:
-        obs, rewards, success, fail = _replay_states(base, states, actions, obs_dim)
+        obs, rewards, flags, fail = _replay_states(base, states, actions, obs_dim)
         if file_obs is not None:
             obs = file_obs
     obs_t = torch.from_numpy(obs)
     truncated = bool(np.asarray(g["truncated"][()])[-1])
+    first_success = int(np.argmax(flags)) if flags.any() else None
+    # A demo that went on past its success (demo.hold) ends at its time limit, not at the success.
+    ended = (bool(flags[-1]) or fail) and first_success in (None, T - 1)
     return Episode(
         obs=obs_t[:-1].clone(), action=torch.from_numpy(actions), reward=torch.from_numpy(rewards),
-        next_obs=obs_t[1:].clone(), terminated=success or fail, truncated=truncated and not (success or fail),
-        success=success, is_demo=True, seed=episode_seed(ep),
-        env_states=_to_torch(states),
+        next_obs=obs_t[1:].clone(), terminated=ended, truncated=not ended and (truncated or first_success is not None),
+        success=first_success is not None, is_demo=True, first_success=first_success,
+        success_at_end=bool(flags[-1]), seed=episode_seed(ep), env_states=_to_torch(states),
     )
 
 
@@ -154,12 +156,14 @@ def _sparse_success_reward(base) -> float | None:
 
 
 def _replay_states(base, states: Mapping[str, Any], actions: np.ndarray, obs_dim: int):
-    """(obs [T+1, O], rewards [T], success, fail) by setting each recorded state in the env."""
+    """(obs [T+1, O], rewards [T], success after each step [T], fail) by setting each recorded
+    state in the env."""
     from mani_skill.utils import common
 
     T = len(actions)
     obs = np.empty((T + 1, obs_dim), dtype=np.float32)
     rewards = np.empty(T, dtype=np.float32)
+    flags = np.zeros(T, dtype=bool)
     info: dict = {}
     for t in range(T + 1):
         base.set_state_dict(_index(states, t))
@@ -169,9 +173,9 @@ def _replay_states(base, states: Mapping[str, Any], actions: np.ndarray, obs_dim
         if t > 0:
             action = torch.as_tensor(actions[t - 1][None], device=base.device)
             rewards[t - 1] = float(base.get_reward(obs=raw, action=action, info=info)[0])
-    success = bool(info["success"][0]) if "success" in info else False
+            flags[t - 1] = bool(info["success"][0]) if "success" in info else False
     fail = bool(info["fail"][0]) if "fail" in info else False
-    return obs, rewards, success, fail
+    return obs, rewards, flags, fail
 
 
 def _to_torch(tree: Mapping[str, Any]) -> dict[str, Any]:
@@ -179,5 +183,5 @@ def _to_torch(tree: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def mean_demo_length(episodes: list[Episode]) -> float:
-    """N of SACR2 (paper sec. 4): the mean number of transitions of the demos."""
+    """N of SACR2 (paper sec. 4): the mean number of transitions of the demos (to their success)."""
     return mean_length(episodes)

@@ -75,6 +75,8 @@ def _generation_params(demo: Mapping, task: Mapping, module: ModuleType, planner
         "count": int(demo["count"]),
         "seed": int(demo.get("seed", 0)),
         "keep_failures": bool(demo.get("keep_failures", False)),
+        # Only when set, so the files recorded before the key existed keep their key.
+        **({"hold": True} if demo.get("hold", False) else {}),
         "planner": {k: v for k, v in vars(planner).items() if k != "seed"},
     }
 
@@ -84,6 +86,7 @@ def _default_path(params: Mapping[str, Any], module: ModuleType, task: Mapping) 
 
     name = (f"{params['env_id']}_{params['robot']}{module.demo_name(task)}_T{params['max_episode_steps']}"
             f"_n{params['count']}_s{params['seed']}")
+    name += "_hold" if params.get("hold") else ""
     name += settings_suffix("_p", params["planner"], vars(PlannerConfig()))
     return DEFAULT_DIR / f"{name}.h5"
 

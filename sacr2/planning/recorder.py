@@ -28,7 +28,7 @@ class GenerationStats:
     successes: int = 0
     plan_failures: int = 0  # IK or path planning found nothing
     execution_failures: int = 0  # planned, but the executed episode did not succeed
-    lengths: list[int] = field(default_factory=list)  # env steps of each kept demo
+    lengths: list[int] = field(default_factory=list)  # env steps of each kept demo to its success
     seconds: float = 0.0
 
     @property
@@ -93,7 +93,7 @@ class DemoScript(Protocol):
 class DemoRecorder:
     """Runs plan-and-execute episodes on a ``RecordEpisode``-wrapped ManiSkill env."""
 
-    def __init__(self, env: gym.Env, script: DemoScript, *, keep_failures: bool = False) -> None:
+    def __init__(self, env: gym.Env, script: DemoScript, *, keep_failures: bool = False, hold: bool = False) -> None:
         from mani_skill.utils.wrappers.record import RecordEpisode
 
         if not isinstance(env, RecordEpisode):
@@ -102,6 +102,7 @@ class DemoRecorder:
         self.base = env.unwrapped
         self.script = script
         self.keep_failures = keep_failures
+        self.hold = hold
         controllers = self.base.agent.controller.controllers
         self.arm_joints = controllers["arm"].active_joint_indices.cpu().numpy()
         self.has_gripper = "gripper" in controllers
@@ -119,15 +120,18 @@ class DemoRecorder:
     def run(self, seed: int) -> tuple[bool, int, Plan | None]:
         """One episode from a seeded reset: plan the task (the script), execute, flush.
 
-        Returns (success, env steps taken, plan). A successful episode is saved to the file
-        (failures only with keep_failures); one whose planning failed takes no step.
+        Returns (success, env steps to the success, plan). A successful episode is saved to the
+        file (failures only with keep_failures); one whose planning failed takes no step.
+        ``hold``: the episode goes on past its success to the time limit, holding the reference's
+        last point (as ManiSkill's setting runs every episode, task.end_on_success=false); it
+        succeeds if it is still solved at the limit.
         """
         self.env.reset(seed=int(seed))
         q = self._qpos()
         first = plan = self.script.plan(self.base, q)
         if plan is None:
             return False, 0, None
-        success, steps = False, 0
+        success, steps, first_success = False, 0, 0
         start = 0  # the env step at which the reference tracked now began
         staged = hasattr(self.script, "next_plan")
         for k in range(self.max_steps):
@@ -152,11 +156,14 @@ class DemoRecorder:
             # check what was executed, so every kept demo is collision-free as run.
             if not self.script.free(q_prev, q, k):
                 break
-            if bool(terminated[0]) or bool(truncated[0]):
-                success = bool(info["success"][0])
+            solved = bool(info["success"][0])
+            if solved and not first_success:
+                first_success = steps
+            if bool(truncated[0]) or (bool(terminated[0]) and not self.hold):
+                success = solved
                 break
         self.env.flush_trajectory(save=success or self.keep_failures)
-        return success, steps, first
+        return success, first_success or steps, first
 
 
 def episode_seeds(seed: int, n: int) -> list[int]:
@@ -174,12 +181,14 @@ def episode_seeds(seed: int, n: int) -> list[int]:
 
 
 def record_demos(env: gym.Env, script: DemoScript, count: int, seed: int, *, max_attempts: int | None = None,
-                 keep_failures: bool = False, progress: bool = False) -> GenerationStats:
+                 keep_failures: bool = False, hold: bool = False, progress: bool = False) -> GenerationStats:
     """Record ``count`` successful demos (stops after ``max_attempts`` tries, default 2 * count + 10).
 
-    ``progress`` shows a tqdm bar, and only when stderr is a terminal.
+    ``hold``: each demo holds its last pose to the time limit (:meth:`DemoRecorder.run`); the
+    lengths recorded are then the steps to each demo's success. ``progress`` shows a tqdm bar, and
+    only when stderr is a terminal.
     """
-    recorder = DemoRecorder(env, script, keep_failures=keep_failures)
+    recorder = DemoRecorder(env, script, keep_failures=keep_failures, hold=hold)
     max_attempts = max_attempts or 2 * count + 10
     stats = GenerationStats()
     start = time.perf_counter()

@@ -36,7 +36,9 @@ def sacr2_rewards(episode: Episode, bonus: float, horizon: int, relabel: bool = 
 
     Positions, for an episode of T transitions 0..T-1 whose success came after transition
     S = ``episode.first_success`` (S = T-1 where an episode ends at its success, the paper's setting):
-      demo:                       0..T-2 get b, T-1 keeps the environment reward
+      demo:                       0..S-1 get b, S keeps the environment reward (S = T-1 but
+                                  for a demo that holds its success to the time limit, demo.hold,
+                                  whose transitions after S keep it too)
       successful agent episode:   max(0, S+1-N)..S-1 get b (the last N-1 transitions before the
                                   success; all of them when S+1 < N), the rest keep the
                                   environment reward (with task.end_on_success=false, the
@@ -49,7 +51,7 @@ def sacr2_rewards(episode: Episode, bonus: float, horizon: int, relabel: bool = 
     t = len(episode)
     if episode.is_demo:
         # Algorithm 1, line 2: "set reward r = b for all non-final transitions" of the demos
-        r[: t - 1] = bonus
+        r[: t - 1 if episode.first_success is None else episode.first_success] = bonus
     elif relabel and episode.success:
         # Algorithm 1, "if episode is successful: set r = b for the last N-1 non-final transitions",
         # the final one being the success
