@@ -50,6 +50,12 @@ class Episode:
         return self.obs.shape[0]
 
     @property
+    def steps_to_success(self) -> int:
+        """The transitions up to and including the first success; the length if there is none.
+        A demo's length but for one that holds its success to the time limit (demo.hold)."""
+        return len(self) if self.first_success is None else self.first_success + 1
+
+    @property
     def obs_dim(self) -> int:
         return self.obs.shape[1]
 
@@ -71,4 +77,4 @@ def mean_length(episodes: list[Episode]) -> float:
     episodes are the demos): an episode's length where it ends at its success, or has none."""
     if not episodes:
         raise ValueError("no episodes: their mean length is undefined")
-    return sum(len(e) if e.first_success is None else e.first_success + 1 for e in episodes) / len(episodes)
+    return sum(e.steps_to_success for e in episodes) / len(episodes)

@@ -191,7 +191,8 @@ class Trainer:
             return None
         demo = self.demos[int(rng.integers(len(self.demos)))]
         batched = env.unwrapped.num_envs > 1  # then reset only sub-env env_idx
-        return reset_to_demo(env, demo, int(rng.integers(len(demo))),
+        # a state before the demo's success: all but its last, unless it holds the success (demo.hold)
+        return reset_to_demo(env, demo, int(rng.integers(demo.steps_to_success)),
                              env_idx=torch.tensor([env_idx]) if batched else None)
 
     # -- one env step, one update ----------------------------------------------------------------

@@ -105,7 +105,8 @@ def test_sacr2_relabels_the_steps_before_the_first_success_not_before_the_time_l
     # a demo that holds its success to the time limit (demo.hold): b before the success only
     held = episode([0, 0, R, R, R], success=True, first_success=2, is_demo=True)
     assert sacr2_rewards(held, b, n).tolist() == [b, b, R, R, R]
-    assert mean_length([held, demo]) == (3 + 4) / 2  # SACR2's N counts the steps to the success
+    # SACR2's N, and the states reset to demos draws from, count the steps to the success
+    assert (held.steps_to_success, demo.steps_to_success) == (3, 4) and mean_length([held, demo]) == (3 + 4) / 2
 
 
 def test_targets_run_across_the_success_and_the_floor_is_a_lower_bound():
