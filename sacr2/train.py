@@ -150,11 +150,12 @@ class Trainer:
             # said in train.log, so that a run's log tells a continuation from an uninterrupted run
             log.info("resumed from the checkpoint at %d updates, %d env steps (%d episodes)",
                      self.count.updates, self.count.env_steps, self.count.episodes)
-        # On resume, rows after the checkpoint are dropped: the continuation writes them again.
-        self.metrics = MetricsCSV(self.run_dir / "metrics.csv", keep_rows=self.count.episodes if resume else None)
+        # Rows after the checkpoint are dropped, as are all rows of an earlier attempt that left no
+        # checkpoint (a fresh start keeps 0): the run writes them again.
+        self.metrics = MetricsCSV(self.run_dir / "metrics.csv", keep_rows=self.count.episodes)
         self.eval_every = int(cfg.eval.every)
         self.evaluator = Evaluator(cfg.task, cfg.eval.episodes, cfg.seed, cfg.device) if self.eval_every else None
-        self.eval_csv = (MetricsCSV(self.run_dir / EVAL_CSV, keep_rows=self.count.evaluations if resume else None,
+        self.eval_csv = (MetricsCSV(self.run_dir / EVAL_CSV, keep_rows=self.count.evaluations,
                                     columns=EVAL_COLUMNS) if self.eval_every else None)
         self.rec = Recording(self.run_dir / "run.rrd", self.run_dir.name, spawn=cfg.logger.spawn, append=resume)
         self.rec.stream.log("config", _config_doc(cfg), static=True)

@@ -109,6 +109,18 @@ def test_killed_and_resumed_run_matches(reference, tmp_path, sig):
             f"({c['episodes']} episodes)") in (run / RUN_LOG).read_text()
 
 
+def test_a_run_started_again_where_an_attempt_left_rows_but_no_checkpoint_starts_anew(reference, tmp_path):
+    """A job killed before its first checkpoint and launched again (a requeued job) writes its
+    metrics.csv from the first episode, not after the attempt's rows."""
+    run = tmp_path / "run"
+    run.mkdir()
+    rows = (reference / "metrics.csv").read_bytes().splitlines(keepends=True)
+    (run / "metrics.csv").write_bytes(b"".join(rows[:3]))    # the attempt's header and 2 episodes
+    again = run_cli(*ARGS, f"hydra.run.dir={run}", cwd=ROOT)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert (run / "metrics.csv").read_bytes() == (reference / "metrics.csv").read_bytes()
+
+
 def test_resume_of_a_folder_without_run_is_one_line(tmp_path):
     proc = run_cli(f"resume={tmp_path}", cwd=ROOT)
     assert proc.returncode == 2

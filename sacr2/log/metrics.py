@@ -39,9 +39,13 @@ class MetricsCSV:
     ``columns``: metrics.csv's by default; eval.csv's (sacr2.evaluation) for the evaluations."""
 
     def __init__(self, path: Path, keep_rows: int | None = None, columns: list[str] = COLUMNS) -> None:
+        """``keep_rows``: the rows a continuation keeps (the checkpoint's); 0 for a run that starts
+        in its folder anew, whose earlier attempt left rows but no checkpoint; None appends."""
         self.path = Path(path)
         self.columns = list(columns)
-        if keep_rows is not None and self.path.exists():
+        if keep_rows == 0:
+            self.path.unlink(missing_ok=True)    # the header too: the attempt's code may have had other columns
+        elif keep_rows is not None and self.path.exists():
             self._truncate(keep_rows)
         new = not self.path.exists() or self.path.stat().st_size == 0
         self._file = open(self.path, "a", newline="")
