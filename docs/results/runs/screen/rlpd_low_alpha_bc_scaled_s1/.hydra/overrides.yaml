@@ -1,0 +1,7 @@
+- variant=rlpd_low_alpha_bc_scaled
+- seed=1
+- +experiment=screen
+- eval.every=10000
+- eval.episodes=50
+- algo.compile=True
+- logger.rollout_every=2000

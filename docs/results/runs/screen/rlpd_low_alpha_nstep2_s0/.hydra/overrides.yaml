@@ -1,0 +1,7 @@
+- variant=rlpd_low_alpha_nstep2
+- seed=0
+- +experiment=screen
+- eval.every=10000
+- eval.episodes=50
+- algo.compile=True
+- logger.rollout_every=2000
