@@ -24,6 +24,7 @@ pytest.importorskip("rliable", reason="needs the figures extra")
 from sacr2 import figures as F  # noqa: E402
 from sacr2.figures import compare, paper  # noqa: E402
 from sacr2.figures.__main__ import main as figures_main  # noqa: E402
+from sacr2.figures.curves import series_style  # noqa: E402
 from sacr2.figures.summary import bootstrap_ci, probability_of_improvement, trimmed_iqm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -705,3 +706,10 @@ def test_notebook_runs_on_synthetic_runs(tmp_path, monkeypatch):
     assert (tmp_path / "out" / "sota.png").read_bytes()[:8] == PNG_MAGIC
     assert (tmp_path / "out" / "ablation_star.png").exists()          # SAC+Demo* alone is its baseline
     assert not (tmp_path / "out" / "nodemo.png").exists()
+
+
+def test_a_figures_series_never_share_a_look_up_to_30():
+    lines = [series_style(i)[:2] for i in range(30)]
+    markers = [(series_style(i)[0], series_style(i)[2]) for i in range(30)]
+    assert len(set(lines)) == 30 and len(set(markers)) == 30
+    assert series_style(0) == ("C0", "-", "o") and series_style(13) == ("C3", "--", "s")

@@ -118,6 +118,12 @@ def variant_updates_curve(variant: Variant, window: int = 100, points: int = 200
 
 # --- plotting ------------------------------------------------------------------------------
 
+def series_style(i: int) -> tuple[str, str, str]:
+    """The i-th series' (colour, line style, marker): matplotlib's ten colours, then the same ten
+    dashed and with another marker, so that up to 30 series of a figure never look alike."""
+    return f"C{i % 10}", ("-", "--", ":")[i // 10 % 3], ("o", "s", "^")[i // 10 % 3]
+
+
 def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path, *, window: int = 100,
                 title: str | None = None, ncols: int | None = None, panel_size=(6.0, 4.0),
                 kinds: Sequence[str] | None = None) -> Path:
@@ -138,8 +144,8 @@ def plot_panels(panels: Sequence[tuple[str, Sequence[Curve]]], path: str | Path,
     kinds = list(kinds or ["success"] * len(panels))
     for ax, (panel_title, curves), kind in zip(axes, panels, kinds):
         for i, c in enumerate(curves):
-            color = f"C{i % 10}"
-            ax.plot(c.grid, c.mean, color=color, lw=1.6, label=f"{c.label} (n={c.n})")
+            color, dashes, _ = series_style(i)
+            ax.plot(c.grid, c.mean, color=color, linestyle=dashes, lw=1.6, label=f"{c.label} (n={c.n})")
             if c.n > 1:
                 ax.fill_between(c.grid, c.mean - c.se, c.mean + c.se, color=color, alpha=0.2, lw=0)
         ax.set_title(panel_title, fontsize=10)

@@ -31,7 +31,7 @@ from sacr2.log.provenance import read_provenance
 from sacr2.numerics import cpu_label
 from sacr2.schedule import schedule_of, updates_at
 
-from .curves import mean_se, run_curve
+from .curves import mean_se, run_curve, series_style
 from .runs import Variant
 from .summary import auc, iqm_ci, percent_label, plus_minus, probability_of_improvement, steps_to_threshold
 
@@ -183,7 +183,8 @@ def plot_cost(tables: Sequence[tuple[str, pd.DataFrame]], path, threshold: float
             if math.isnan(x) or math.isnan(y):
                 continue
             xe, ye = (0.0 if math.isnan(v) else v for v in (r[f"updates_to_{pct}_se"], r[f"steps_to_{pct}_se"]))
-            ax.errorbar(x, y, xerr=xe, yerr=ye, fmt="o", color=f"C{i % 10}",
+            color, _, marker = series_style(i)
+            ax.errorbar(x, y, xerr=xe, yerr=ye, fmt=marker, color=color,
                         label=f"{r['learner']} ({r['n_solved']}/{r['n_seeds']})")
         ax.set_xlabel(f"gradient updates to {pct}%")
         ax.set_ylabel(f"env steps to {pct}%")
