@@ -80,6 +80,10 @@ def test_wall_times_are_told_per_cpu_never_averaged_across(learners):
     assert y["wall_by_cpu"] == "2.00 on AMD EPYC Zen 1; 0.50 on AMD EPYC Zen 4"
     assert x["wall_by_cpu"] == "1.00 on AMD EPYC Zen 4; 1.50 on AMD EPYC Zen 4 then Intel Xeon family 6 model 85"
     assert (x["wall_n"], y["wall_n"]) == (2, 2)
+    # to 90%: Y's seeds reach it at 400 and 500 env steps, after (400 - 1 - 100) // 2 = 149 and 199
+    # of the 300 updates their runs make (capped by the budget); X's solved seed 0 at its end
+    assert y["wall_to_90_by_cpu"] == f"{2 * 149 / 300:.2f} on AMD EPYC Zen 1; {0.5 * 199 / 300:.2f} on AMD EPYC Zen 4"
+    assert x["wall_to_90_by_cpu"] == "1.00 on AMD EPYC Zen 4"
 
 
 def test_reference_must_be_a_member(learners):

@@ -14,6 +14,8 @@ counts over its whole run. Columns, per learner (mean ± s.e. over seeds unless 
 * **updates to 90%**: the updates the schedule has made by each seed's env steps to 90%;
 * **wall time per run**: the training time of the whole run (:mod:`.wall_time`), per CPU that its
   records name, since a run's hours are the machine's as much as the learner's;
+* **wall time to 90%**: each solved seed's run time times the share of its updates made by its
+  env steps to 90% (a run's time goes to its updates at a near-constant rate), per CPU likewise;
 * **eval: env steps to 90%**, **eval: success_once at the end**: from the runs' evaluations
   (``eval.every``; :mod:`sacr2.evaluation`), as ManiSkill reports its curves: the first evaluation
   whose deterministic episodes succeed at least 90% of the time, and the last evaluation's rate.
@@ -77,11 +79,18 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
         a = iqm_ci(aucs[name], reps=reps, seed=seed)
         poi = (math.nan,) * 3 if name == reference else probability_of_improvement(
             aucs[name], aucs[reference], reps=reps, seed=seed)
-        by_cpu: dict[str, list[float]] = {}
-        for r in v.runs:
-            if r.wall_s is not None:
-                by_cpu.setdefault(_cpu(r) or "a CPU not recorded", []).append(r.wall_s / 3600)
         schedule = schedule_of(v.flat)
+        by_cpu: dict[str, list[float]] = {}
+        to_pct_by_cpu: dict[str, list[float]] = {}
+        for r in v.runs:
+            if r.wall_s is None:
+                continue
+            cpu = _cpu(r) or "a CPU not recorded"
+            by_cpu.setdefault(cpu, []).append(r.wall_s / 3600)
+            st = steps_to_threshold(r, window, threshold)
+            if st is not None:
+                share = updates_at(st, **schedule) / max(updates_at(r.last_step, **schedule), 1)
+                to_pct_by_cpu.setdefault(cpu, []).append(r.wall_s / 3600 * share)
         u_mean, u_se = _mean_se_or_nan([float(updates_at(st, **schedule)) for st in steps])
         with_eval = [r for r in v.runs if r.evaluations is not None]
         ev_steps = [s for s in (eval_steps_to(r, threshold) for r in with_eval) if s is not None]
@@ -99,6 +108,7 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
             "updates_by_h": int(updates_at(horizon, **schedule)),
             "wall_n": sum(map(len, by_cpu.values())),
             "wall_by_cpu": _walls_text(by_cpu),
+            f"wall_to_{pct}_by_cpu": _walls_text(to_pct_by_cpu),
             "horizon": float(horizon), "reference": reference,
         })
     return pd.DataFrame(rows)
@@ -129,9 +139,9 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
     lines = [f"### {title}", "",
              f"| learner | seeds | solved | env steps to {pct}% | success at {h / 1000:,.0f}k | AUC to "
              f"{h / 1000:,.0f}k, IQM [95% CI] | P(better than {ref}) [95% CI] | updates to {pct}% "
-             f"| updates by {h / 1000:,.0f}k | wall time per run (h) | eval: env steps to {pct}% "
-             "| eval: success_once at the end |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             f"| updates by {h / 1000:,.0f}k | wall time per run (h) | wall time to {pct}% (h) "
+             f"| eval: env steps to {pct}% | eval: success_once at the end |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for _, r in table.iterrows():
         steps = plus_minus(r[f"steps_to_{pct}_mean"], r[f"steps_to_{pct}_se"], ",.0f")
         at = plus_minus(r["success_at_h_mean"], r["success_at_h_se"], ".2f")
@@ -140,6 +150,7 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
         wall = r["wall_by_cpu"] or "—"
         if 0 < r["wall_n"] < r["n_seeds"]:
             wall += f" ({r['wall_n']} of {r['n_seeds']} seeds)"
+        wall_to = r[f"wall_to_{pct}_by_cpu"] or "—"
         upd = plus_minus(r[f"updates_to_{pct}_mean"], r[f"updates_to_{pct}_se"], ",.0f")
         if r["eval_n"]:
             ev_steps = (plus_minus(r[f"eval_steps_to_{pct}_mean"], r[f"eval_steps_to_{pct}_se"], ",.0f")
@@ -148,14 +159,15 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
         else:
             ev_steps = ev_final = "—"
         lines.append(f"| {r['learner']} | {r['n_seeds']} | {r['n_solved']}/{r['n_seeds']} | {steps} | {at} | {a} "
-                     f"| {p} | {upd} | {r['updates_by_h']:,} | {wall} | {ev_steps} | {ev_final} |")
+                     f"| {p} | {upd} | {r['updates_by_h']:,} | {wall} | {wall_to} | {ev_steps} | {ev_final} |")
     lines += ["",
               f"Every column but *env steps to {pct}%* is read at {h:,.0f} env steps, the shortest run's end, "
               f"so that a learner run for longer is not credited for it. Success is over a rolling window of "
               f"{window} episodes. *AUC*: the area under that curve to {h / 1000:,.0f}k, over "
               f"{h / 1000:,.0f}k. *P(better)*: rliable's probability of improvement on that AUC, the chance "
               f"that a seed of the learner beats a seed of {ref}. *Wall time*: the whole run's training time "
-              "from its log, per CPU that the run's provenance names. *eval*: the deterministic policy's "
+              f"from its log, per CPU that the run's provenance names; *to {pct}%*: each solved seed's "
+              f"wall time times the share of its updates made by its env steps to {pct}%. *eval*: the deterministic policy's "
               "success_once on the runs' own evaluations (eval.every), as ManiSkill reports its curves; "
               "— where the records hold none.",
               ""]
