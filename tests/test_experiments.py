@@ -31,10 +31,12 @@ LEARNERS = {"rlpd", "pick_rlpd", "pick_rlpd_ms", "pick_rlpd_ms_hold"}  # which l
 SCREENS = {"screen"}  # the lead-learner screen: seeds 0 and 1 of each change (docs/learners.md)
 LEADS = {"lead", "pick_lead"}  # the screen's lead learner at 4 seeds on the reach and the grasp
 CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
+PILOTS = {"stack_pilot", "peg_pilot"}  # seed 0 of each learner on a new task, to set its budget (docs/tasks.md)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
-    assert set(EXPERIMENTS) == PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | LEADS | CHECKS
+    assert set(EXPERIMENTS) == (PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | LEADS
+                                | CHECKS | PILOTS)
 
 
 def test_portable_is_sota_b1s_first_20k_env_steps_in_portable_mode():
@@ -93,7 +95,7 @@ def test_experiment_variants_compose_over_four_seeds(name):
     cfg = _compose(f"+experiment={name}")
     params = cfg.hydra.sweeper.params
     # a check is one run, compared across machines; a screen two seeds of each change
-    assert params.seed == ("0" if name in CHECKS else "0,1" if name in SCREENS else "0,1,2,3")
+    assert params.seed == ("0" if name in CHECKS | PILOTS else "0,1" if name in SCREENS else "0,1,2,3")
     for variant in params.variant.split(","):
         run = _compose(f"+experiment={name}", f"variant={variant}")
         assert run.hydra.runtime.choices.variant == variant
@@ -162,6 +164,19 @@ def test_the_held_demo_runs_are_maniskills_setting_with_only_the_demos_held():
         assert OmegaConf.to_container(held[node]) == OmegaConf.to_container(ref[node]), node
     assert {**OmegaConf.to_container(held.demo), "hold": False} == OmegaConf.to_container(ref.demo)
     assert held.hydra.sweep.dir != ref.hydra.sweep.dir  # its runs never share a folder with the reference's
+
+
+def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_500k_env_steps_with_evaluation():
+    for name, task in (("stack_pilot", "StackCube-v1"), ("peg_pilot", "PegInsertionSide-v1")):
+        for variant in ("sac_demo_star", "rlpd_walltime_low_alpha"):
+            run = _compose(f"+experiment={name}", f"variant={variant}")
+            ref = _compose("+experiment=pick", f"variant={variant}") if variant == "sac_demo_star" else \
+                _compose("+experiment=pick_rlpd", f"variant={variant}")
+            assert run.task.id == task and run.demo.source == "planner" and run.demo.count == 1000
+            assert (run.eval.every, run.eval.episodes) == (10000, 50)
+            assert _algo_but(run) == _algo_but(ref)  # the learner as the grasp's study runs it
+            end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
+            assert end == (500000 if variant != "sac_demo_star" else 496000)
 
 
 def run_variant(name: str) -> str:
