@@ -167,8 +167,9 @@ def learners_markdown(table: pd.DataFrame, title: str, window: int = 100, thresh
               f"{h / 1000:,.0f}k. *P(better)*: rliable's probability of improvement on that AUC, the chance "
               f"that a seed of the learner beats a seed of {ref}. *Wall time*: the whole run's training time "
               f"from its log, per CPU that the run's provenance names; *to {pct}%*: each solved seed's "
-              f"wall time times the share of its updates made by its env steps to {pct}%. *eval*: the deterministic policy's "
-              "success_once on the runs' own evaluations (eval.every), as ManiSkill reports its curves; "
+              f"wall time times the share of its updates made by its env steps to {pct}%. *eval*: the "
+              "deterministic policy's success_once on the runs' own evaluations (eval.every), as ManiSkill "
+              "reports its curves; "
               "— where the records hold none.",
               ""]
     return "\n".join(lines)
