@@ -1,0 +1,8 @@
+- variant=rlpd_low_alpha_utd1_pretrain
+- seed=1
+- +experiment=screen
+- eval.every=10000
+- eval.episodes=50
+- algo.compile=True
+- logger.rollout_every=2000
+- budget.updates=256000
