@@ -142,7 +142,7 @@ def _episode(path: Path, name: str, g, ep: Mapping[str, Any], base, obs_dim: int
     ended = (bool(flags[-1]) or fail) and first_success in (None, T - 1)
     return Episode(
         obs=obs_t[:-1].clone(), action=torch.from_numpy(actions), reward=torch.from_numpy(rewards),
-        next_obs=obs_t[1:].clone(), terminated=ended, truncated=not ended and (truncated or first_success is not None),
+        next_obs=obs_t[1:].clone(), terminated=ended, truncated=truncated and not ended,
         success=first_success is not None, is_demo=True, first_success=first_success,
         success_at_end=bool(flags[-1]), seed=episode_seed(ep), env_states=_to_torch(states),
     )

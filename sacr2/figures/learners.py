@@ -73,7 +73,8 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
     pct = percent_label(threshold)
     rows = []
     for name, v in members:
-        steps = [s for s in (steps_to_threshold(r, window, threshold) for r in v.runs) if s is not None]
+        per_run = [steps_to_threshold(r, window, threshold) for r in v.runs]   # None: never reached
+        steps = [s for s in per_run if s is not None]
         s_mean, s_se = mean_se(steps) if steps else (math.nan, math.nan)
         at_mean, at_se = mean_se([success_at(r, horizon, window) for r in v.runs])
         a = iqm_ci(aucs[name], reps=reps, seed=seed)
@@ -82,12 +83,11 @@ def learners_table(members: Sequence[tuple[str, Variant]], reference: str, windo
         schedule = schedule_of(v.flat)
         by_cpu: dict[str, list[float]] = {}
         to_pct_by_cpu: dict[str, list[float]] = {}
-        for r in v.runs:
+        for r, st in zip(v.runs, per_run):
             if r.wall_s is None:
                 continue
             cpu = _cpu(r) or "a CPU not recorded"
             by_cpu.setdefault(cpu, []).append(r.wall_s / 3600)
-            st = steps_to_threshold(r, window, threshold)
             if st is not None:
                 share = updates_at(st, **schedule) / max(updates_at(r.last_step, **schedule), 1)
                 to_pct_by_cpu.setdefault(cpu, []).append(r.wall_s / 3600 * share)

@@ -38,14 +38,14 @@ class MetricsCSV:
     """Appends rows and flushes each one, so a killed run keeps its curve up to the last episode.
     ``columns``: metrics.csv's by default; eval.csv's (sacr2.evaluation) for the evaluations."""
 
-    def __init__(self, path: Path, keep_rows: int | None = None, columns: list[str] = COLUMNS) -> None:
-        """``keep_rows``: the rows a continuation keeps (the checkpoint's); 0 for a run that starts
-        in its folder anew, whose earlier attempt left rows but no checkpoint; None appends."""
+    def __init__(self, path: Path, keep_rows: int = 0, columns: list[str] = COLUMNS) -> None:
+        """``keep_rows``: the rows a continuation keeps (its checkpoint's count); 0 starts the file
+        anew, also over the rows of an earlier attempt that left no checkpoint."""
         self.path = Path(path)
         self.columns = list(columns)
         if keep_rows == 0:
             self.path.unlink(missing_ok=True)    # the header too: the attempt's code may have had other columns
-        elif keep_rows is not None and self.path.exists():
+        elif self.path.exists():
             self._truncate(keep_rows)
         new = not self.path.exists() or self.path.stat().st_size == 0
         self._file = open(self.path, "a", newline="")

@@ -131,7 +131,7 @@ class DemoRecorder:
         first = plan = self.script.plan(self.base, q)
         if plan is None:
             return False, 0, None
-        success, steps, first_success = False, 0, 0
+        success, steps, first_success = False, 0, None
         start = 0  # the env step at which the reference tracked now began
         staged = hasattr(self.script, "next_plan")
         for k in range(self.max_steps):
@@ -157,13 +157,13 @@ class DemoRecorder:
             if not self.script.free(q_prev, q, k):
                 break
             solved = bool(info["success"][0])
-            if solved and not first_success:
+            if solved and first_success is None:
                 first_success = steps
             if bool(truncated[0]) or (bool(terminated[0]) and not self.hold):
                 success = solved
                 break
         self.env.flush_trajectory(save=success or self.keep_failures)
-        return success, first_success or steps, first
+        return success, steps if first_success is None else first_success, first
 
 
 def episode_seeds(seed: int, n: int) -> list[int]:
