@@ -16,9 +16,10 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
-from sacr2.demos import DemoFileError, load_demos, mean_demo_length, obtain_demos, reset_to_demo
+from sacr2.demos import DemoFileError, load_demos, obtain_demos, reset_to_demo
 from sacr2.demos.generate import default_demo_path, generate_demos
 from sacr2.envs import make_env
+from sacr2.episode import mean_length
 from sacr2.planning.planner import MotionPlanner
 from sacr2.planning.robot_model import TABLE_CENTER, TABLE_HALF, load_robot_model
 from tasks.reach import OBS_TARGET, ROBOT_BASE_POS
@@ -248,7 +249,7 @@ def test_loader_builds_demo_episodes(demos, demo_file, env) -> None:
         assert d.env_states["actors"]["target"].shape == (T + 1, 13)
         obs0, _ = env.reset(seed=d.seed)
         assert torch.allclose(d.obs[0], obs0[0], atol=1e-6)
-    assert mean_demo_length(demos) == pytest.approx(meta["sacr2"]["mean_length"])
+    assert mean_length(demos) == pytest.approx(meta["sacr2"]["mean_length"])
 
 
 def test_held_demos_are_the_same_demos_run_on_to_the_time_limit(demos, env, tmp_path) -> None:
@@ -265,7 +266,7 @@ def test_held_demos_are_the_same_demos_run_on_to_the_time_limit(demos, env, tmp_
         assert h.truncated and not h.terminated  # it ends at its time limit
         assert torch.equal(h.action[: S + 1], d.action) and torch.allclose(h.obs[: S + 1], d.obs, atol=1e-6)
         assert h.reward.tolist() == [0.0] * S + [R] * (limit - S)
-    assert mean_demo_length(held) == pytest.approx(mean_demo_length(demos[:n]))  # SACR2's N: to the success
+    assert mean_length(held) == pytest.approx(mean_length(demos[:n]))  # SACR2's N: to the success
     assert default_demo_path(demo_cfg(hold=True), TASK).stem == default_demo_path(demo_cfg(), TASK).stem + "_hold"
 
 

@@ -2,10 +2,9 @@
 cached in ManiSkill's trajectory format, loaded as ``Episode``s, and used to reset episodes to demo
 states.
 
-The training loop needs three things from here::
+The training loop needs two things from here (SACR2's N is ``sacr2.replay.mean_demo_length``)::
 
     demos = obtain_demos(cfg.demo, cfg.task)      # list[Episode], [] for demo=none
-    N = mean_demo_length(demos)                   # SACR2's N (paper sec. 4)
     obs = reset_to_demo(env, demo, step_index)    # SACBC's reset to a demo state
 
 Modules: request (the configs resolved once: source, file, the task's demo script, the cache
@@ -26,7 +25,7 @@ from typing import TYPE_CHECKING
 import gymnasium as gym
 
 from sacr2.demos.io import DemoFileError, read_json
-from sacr2.demos.loader import load_demos, mean_demo_length
+from sacr2.demos.loader import load_demos
 from sacr2.demos.request import SOURCES, DemoRequest, resolve
 from sacr2.demos.reset import reset_to_demo
 from sacr2.episode import Episode
@@ -34,7 +33,7 @@ from sacr2.episode import Episode
 if TYPE_CHECKING:
     from sacr2.planning.recorder import GenerationStats
 
-__all__ = ["SOURCES", "DemoFileError", "check_env_id", "load_demos", "mean_demo_length", "obtain_demos",
+__all__ = ["SOURCES", "DemoFileError", "check_env_id", "load_demos", "obtain_demos",
            "planned_demo_file", "reset_to_demo"]
 
 log = logging.getLogger(__name__)

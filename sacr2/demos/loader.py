@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 from sacr2.demos.io import REQUIRED_TRAJ_KEYS, DemoFileError, episode_seed, open_h5, read_group, read_json
-from sacr2.episode import Episode, mean_length
+from sacr2.episode import Episode
 
 
 def _leaves(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -180,8 +180,3 @@ def _replay_states(base, states: Mapping[str, Any], actions: np.ndarray, obs_dim
 
 def _to_torch(tree: Mapping[str, Any]) -> dict[str, Any]:
     return {k: _to_torch(v) if isinstance(v, Mapping) else torch.as_tensor(v) for k, v in tree.items()}
-
-
-def mean_demo_length(episodes: list[Episode]) -> float:
-    """N of SACR2 (paper sec. 4): the mean number of transitions of the demos (to their success)."""
-    return mean_length(episodes)
