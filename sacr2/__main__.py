@@ -3,7 +3,8 @@
 Hydra's flags (``-m``/``--multirun``, ``--cfg``, ...) may stand anywhere among the overrides.
 
 ``python -m sacr2 resume=RUN_DIR`` continues a run in its own folder with its own config;
-``resume=RUN_DIR budget.updates=N`` extends it to N updates. A run whose folder already holds a
+``resume=RUN_DIR budget.updates=N`` extends it to N updates (``budget.env_steps=N`` where its budget
+is in env steps). A run whose folder already holds a
 checkpoint of the same config (a requeued Slurm job) resumes by itself. One process and one config
 per run folder (sacr2.log.run_folder).
 """
@@ -99,21 +100,28 @@ def resume_run(run_dir: str, overrides: list[str] = ()) -> None:
     with hold_run_folder(path), logging_to_run_log(path):
         checkpoint = load_checkpoint(path / CHECKPOINT)
         if cfg.budget.updates != saved.budget.updates:  # the folder's config says what its data is
+            key = _budget_key(saved)
             extended = saved.copy()
-            extended.budget.updates = cfg.budget.updates
+            OmegaConf.update(extended, key, OmegaConf.select(cfg, key))  # env_steps: its updates follow
             OmegaConf.save(extended, config)
-            _extend_overrides(path / ".hydra" / "overrides.yaml", int(cfg.budget.updates))
+            _extend_overrides(path / ".hydra" / "overrides.yaml", key, OmegaConf.select(cfg, key))
             log.info("%s: extending the run from %d to %d updates", run_dir, saved.budget.updates, cfg.budget.updates)
         train(cfg, path, checkpoint)
 
 
-def _extend_overrides(path: Path, updates: int) -> None:
-    """Rewrite the folder's ``budget.updates`` override to the extended budget, so that its overrides
-    still compose its config.yaml (the figures label runs by them)."""
+def _budget_key(cfg: DictConfig) -> str:
+    """The key a run's budget is given by: ``budget.env_steps`` (conf/budget/env_steps.yaml) or
+    ``budget.updates``."""
+    return "budget.env_steps" if cfg.budget.get("env_steps") is not None else "budget.updates"
+
+
+def _extend_overrides(path: Path, key: str, value: int) -> None:
+    """Rewrite the folder's override of the budget's ``key`` to the extended budget, so that its
+    overrides still compose its config.yaml (the figures label runs by them)."""
     if not path.is_file():
         return
-    kept = [o for o in OmegaConf.load(path) if str(o).split("=", 1)[0].lstrip("+~") != "budget.updates"]
-    OmegaConf.save(OmegaConf.create([*kept, f"budget.updates={updates}"]), path)
+    kept = [o for o in OmegaConf.load(path) if str(o).split("=", 1)[0].lstrip("+~") != key]
+    OmegaConf.save(OmegaConf.create([*kept, f"{key}={value}"]), path)
 
 
 def _extends(budget: tuple) -> bool:
@@ -124,8 +132,9 @@ def _extends(budget: tuple) -> bool:
 
 def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> DictConfig:
     """The run's config with the overrides typed after ``resume=``: those of keys that cannot change
-    its outcome (logger.*, train.checkpoint_every, ...), and ``budget.updates`` raised; any other
-    is refused in one line."""
+    its outcome (logger.*, train.checkpoint_every, ...), and the budget raised (``budget.updates``,
+    or ``budget.env_steps`` for a run whose budget is in env steps); any other is refused in one
+    line."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
 
@@ -136,6 +145,8 @@ def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> Dict
     except HydraException as err:
         raise ConfigError(f"resume={run_dir}: {str(err).splitlines()[0]}") from None
     cfg = saved.copy()
+    plain = [o.key_or_group for o in parsed if not (o.is_add() or o.is_force_add() or o.is_hydra_override())]
+    check_plain_keys(plain, list(config_keys(saved)))
     for text, o in zip(overrides, parsed):
         key = o.key_or_group
         node = OmegaConf.select(cfg, key, default=None)
@@ -148,6 +159,8 @@ def resume_config(saved: DictConfig, overrides: list[str], run_dir: str) -> Dict
     new = OmegaConf.to_container(cfg, resolve=True)
     changed = config_differences(old, new)
     budget = changed.pop("budget.updates", None)
+    if budget is not None:
+        changed.pop("budget.env_steps", None)   # what the updates follow from, if the run's budget is in env steps
     if changed:
         raise ConfigError(f"resume={run_dir}: would change the run's outcome ({describe(changed)}); "
                           "start a new run in another folder instead")
@@ -198,8 +211,9 @@ def hydra_main(cfg: DictConfig) -> None:
             if checkpoint is not None:
                 changed = config_differences(checkpoint["config"], OmegaConf.to_container(cfg, resolve=True))
                 if changed:
-                    hint = (f"; to extend it: python -m sacr2 resume={run_dir} budget.updates=N"
-                            if list(changed) == ["budget.updates"] and _extends(changed["budget.updates"]) else "")
+                    budget_only = set(changed) <= {"budget.updates", "budget.env_steps"}
+                    hint = (f"; to extend it: python -m sacr2 resume={run_dir} {_budget_key(cfg)}=N"
+                            if budget_only and _extends(changed.get("budget.updates", (0, 0))) else "")
                     raise RunFolderError(f"{run_dir}: holds a run of another config ({describe(changed)}); "
                                          f"one config per run folder: choose another hydra.run.dir{hint}")
             train(cfg, run_dir, checkpoint)
@@ -326,7 +340,9 @@ def main() -> None:
         # another config than conf/config.yaml: Hydra's own check of its keys. (-cd only adds a
         # folder after conf/, so conf/config.yaml stays the config.)
         other_config = any(a.startswith(("--config-name", "-cn", "--config-path", "-cp")) for a in sys.argv[1:])
-        check_overrides(overrides, search=search, plain_keys=not other_config)
+        resuming = any(a.startswith("resume=") and a not in ("resume=", "resume=null") for a in overrides)
+        # a resumed run's keys are its own config's: resume_config checks them against it
+        check_overrides(overrides, search=search, plain_keys=not (other_config or resuming))
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)

@@ -17,6 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sacr2.keys import KEYS, Key
 from sacr2.rules import NUMBER, UNIT
+from sacr2.schedule import updates_for
 
 
 class ConfigError(ValueError):
@@ -111,6 +112,27 @@ def _check_num_envs(task: DictConfig) -> None:
                           f"({_available_memory() / 2**30:.1f} GiB) holds at most {limit}")
 
 
+def _check_env_steps(cfg: DictConfig) -> None:
+    """A budget in env steps (conf/budget/env_steps.yaml) holds only with the updates it gives."""
+    env_steps = cfg.budget.get("env_steps")
+    if env_steps is None:
+        return
+    a = cfg.algo
+    try:
+        random = int(round(a.random_steps * cfg.budget.warmup_scale))
+        updates = updates_for(env_steps, random_steps=random, k=a.env_steps_per_update, u=a.updates_per_round,
+                              num_envs=cfg.task.num_envs)
+    except (TypeError, ValueError):
+        return   # a value of the wrong kind: the key loop names it
+    if updates <= 0:
+        raise ConfigError(f"budget.env_steps={env_steps} is invalid: the {random} random env steps before the first "
+                          "update (algo.random_steps x budget.warmup_scale) spend it; expected more")
+    if cfg.budget.updates != updates:
+        raise ConfigError(f"budget.updates={cfg.budget.updates} disagrees with budget.env_steps={env_steps}, which is "
+                          f"{updates} updates at this learner's pace: give one of them (budget=env_steps derives the "
+                          "updates; resume= extends such a run with budget.env_steps=N)")
+
+
 def _required(cfg: DictConfig, declared: Key) -> bool:
     if declared.optional:
         return False
@@ -128,6 +150,7 @@ def validate(cfg: DictConfig, added: Collection[str] = (), schema: Collection[st
     (see ``check_added_keys``) before any value.
     """
     check_added_keys(added, schema)
+    _check_env_steps(cfg)   # before budget.updates is read: it follows from budget.env_steps
     for key, declared in KEYS.items():
         present, value = _get(cfg, key)
         if present and not declared.rule.check(value):

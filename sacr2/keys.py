@@ -163,6 +163,7 @@ KEYS: dict[str, Key] = {
     "demo.planner.goal_depth": Key(or_null(NON_NEGATIVE), older=None, where=PLANNED),
     "demo.planner.goal_samples": Key(POSITIVE_INT, older=1, where=PLANNED),
     # -- the budget (conf/budget/)
+    "budget.env_steps": Key(POSITIVE_INT, optional=True),   # conf/budget/env_steps.yaml: updates follow from it
     "budget.updates": Key(POSITIVE_INT),
     "budget.warmup_scale": Key(NON_NEGATIVE),
     # -- the task (conf/task/); an unknown id, robot or controller stops where the env is made

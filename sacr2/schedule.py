@@ -6,7 +6,9 @@
 
 ``updates_due`` is what the training loop pays after each collector step; ``updates_at`` is the same
 schedule read backwards by the figures, which draw success against updates (on a CPU the updates
-are the cost). Neither imports torch, so the figures can use them without it.
+are the cost); ``updates_for`` turns a budget in env steps into the updates that spend it
+(``budget=env_steps``, as the resolver ``sacr2.updates_for``). None imports torch, so the figures can
+use them without it.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from omegaconf import OmegaConf
 
 
 def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
@@ -39,6 +42,28 @@ def updates_at(env_steps: np.ndarray | float, *, random_steps: int, pretrain_upd
     if budget is not None:
         paid = np.minimum(paid, int(budget))
     return np.where(t > random_done, pretrain_updates + paid, 0)
+
+
+def updates_for(env_steps: int, *, random_steps: int, k: int, u: int, num_envs: int = 1) -> int:
+    """The online updates (``budget.updates``) after which a run has taken ``env_steps`` env steps:
+    the random phase (``random_steps`` rounded up to whole collector steps, as ``updates_at``), then
+    ``u`` updates per ``k`` env steps. The same budget in env steps gives each learner the updates
+    of its own pace: 261000 is the paper's 130000 at k = 2 after 1000 random steps, and 256000 at
+    k = 1 after RLPD's 5000. 0 or less when the random phase alone spends the budget."""
+    random_done = -(-int(random_steps) // int(num_envs)) * int(num_envs)
+    return int(u) * ((int(env_steps) - random_done) // int(k))
+
+
+def updates_for_config(env_steps: int, random_steps: int, warmup_scale: float, k: int, u: int,
+                       num_envs: int) -> int:
+    """``updates_for`` from a config's values, in the order conf/budget/env_steps.yaml passes them,
+    with the warm-up scaled as the training loop scales it (sacr2.train). sacr2.config refuses a
+    budget the random phase spends before this is read."""
+    return updates_for(env_steps, random_steps=int(round(random_steps * warmup_scale)), k=k, u=u, num_envs=num_envs)
+
+
+# conf/budget/env_steps.yaml: budget.updates: ${sacr2.updates_for:${budget.env_steps},...}
+OmegaConf.register_new_resolver("sacr2.updates_for", updates_for_config, replace=True)
 
 
 def schedule_of(flat: Mapping[str, Any]) -> dict[str, int]:
