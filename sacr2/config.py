@@ -17,7 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sacr2.keys import KEYS, Key
 from sacr2.rules import NUMBER, UNIT
-from sacr2.schedule import updates_for
+from sacr2.schedule import scaled, updates_for
 
 
 class ConfigError(ValueError):
@@ -119,7 +119,7 @@ def _check_env_steps(cfg: DictConfig) -> None:
         return
     a = cfg.algo
     try:
-        random = int(round(a.random_steps * cfg.budget.warmup_scale))
+        random = scaled(a.random_steps, cfg.budget.warmup_scale)
         updates = updates_for(env_steps, random_steps=random, k=a.env_steps_per_update, u=a.updates_per_round,
                               num_envs=cfg.task.num_envs)
     except (TypeError, ValueError):

@@ -19,6 +19,12 @@ import numpy as np
 from omegaconf import OmegaConf
 
 
+def scaled(count: float, warmup_scale: float) -> int:
+    """A warm-up count (``algo.random_steps``, ``algo.pretrain_updates``) times ``budget.warmup_scale``,
+    rounded as the training loop runs it."""
+    return int(round(count * warmup_scale))
+
+
 def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
     """Updates owed after ``n`` more env steps, ``steps_before`` done: ``u`` for each multiple of ``k``
     env steps crossed, the same whatever the number of sub-envs n."""
@@ -57,9 +63,8 @@ def updates_for(env_steps: int, *, random_steps: int, k: int, u: int, num_envs: 
 def updates_for_config(env_steps: int, random_steps: int, warmup_scale: float, k: int, u: int,
                        num_envs: int) -> int:
     """``updates_for`` from a config's values, in the order conf/budget/env_steps.yaml passes them,
-    with the warm-up scaled as the training loop scales it (sacr2.train). sacr2.config refuses a
-    budget the random phase spends before this is read."""
-    return updates_for(env_steps, random_steps=int(round(random_steps * warmup_scale)), k=k, u=u, num_envs=num_envs)
+    the warm-up scaled. sacr2.config refuses a budget the random phase spends before this is read."""
+    return updates_for(env_steps, random_steps=scaled(random_steps, warmup_scale), k=k, u=u, num_envs=num_envs)
 
 
 # conf/budget/env_steps.yaml: budget.updates: ${sacr2.updates_for:${budget.env_steps},...}
@@ -70,7 +75,7 @@ def schedule_of(flat: Mapping[str, Any]) -> dict[str, int]:
     """``updates_at``'s keyword arguments from a run's flattened config, with the warm-up scaled by
     ``budget.warmup_scale`` as the training loop scales it."""
     scale = float(flat.get("budget.warmup_scale", 1.0))
-    return {"random_steps": int(round(int(flat["algo.random_steps"]) * scale)),
-            "pretrain_updates": int(round(int(flat["algo.pretrain_updates"]) * scale)),
+    return {"random_steps": scaled(int(flat["algo.random_steps"]), scale),
+            "pretrain_updates": scaled(int(flat["algo.pretrain_updates"]), scale),
             "k": int(flat["algo.env_steps_per_update"]), "u": int(flat["algo.updates_per_round"]),
             "num_envs": int(flat.get("task.num_envs", 1)), "budget": int(flat["budget.updates"])}

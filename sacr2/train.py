@@ -35,7 +35,7 @@ from sacr2.log.progress import progress_bar
 from sacr2.log.recording import Recording
 from sacr2.replay import DemoFeeder, RewardAssigner, build_replay, episode_transitions
 from sacr2.rollout import rollout
-from sacr2.schedule import updates_due
+from sacr2.schedule import scaled, updates_due
 from sacr2.seeding import derive_seed, seed_everything
 
 log = logging.getLogger("sacr2")
@@ -105,8 +105,8 @@ class Trainer:
         self.generator = seed_everything(cfg.seed)
         algo = cfg.algo
         scale = cfg.budget.warmup_scale
-        self.random_steps = int(round(algo.random_steps * scale))
-        self.pretrain_updates = int(round(algo.pretrain_updates * scale))
+        self.random_steps = scaled(algo.random_steps, scale)
+        self.pretrain_updates = scaled(algo.pretrain_updates, scale)
         # Read on every step or update: OmegaConf attribute access costs ~75 us, plain values nothing.
         self.online_updates = int(cfg.budget.updates)
         self.batch_size = int(algo.batch_size)

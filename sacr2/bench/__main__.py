@@ -31,6 +31,7 @@ def run(bench, compose) -> dict:
     from sacr2.bench.report import paper_run
     from sacr2.bench.timing import Replicas, interleaved, load_average, machine, paired_costs
     from sacr2.bench.updates import Shape, build_runners
+    from sacr2.schedule import scaled
 
     sizes = bench.quick_sizes if bench.quick else bench.full_sizes
     size = {k: (bench[k] if bench.get(k) is not None else sizes[k]) for k in sizes}
@@ -49,10 +50,10 @@ def run(bench, compose) -> dict:
     torch.set_flush_denormal(True)  # as sacr2.train.Trainer does, for every implementation alike
     keep_freed_memory()  # likewise
     paper_cfg = compose(list(bench.paper_run))
-    pretrain = int(round(paper_cfg.algo.pretrain_updates * paper_cfg.budget.warmup_scale))
-    total_updates = int(paper_cfg.budget.updates) + pretrain
-    env_steps = int(paper_cfg.budget.updates) * int(paper_cfg.algo.env_steps_per_update) + int(
-        round(paper_cfg.algo.random_steps * paper_cfg.budget.warmup_scale))
+    scale = paper_cfg.budget.warmup_scale
+    total_updates = int(paper_cfg.budget.updates) + scaled(paper_cfg.algo.pretrain_updates, scale)
+    env_steps = (int(paper_cfg.budget.updates) * int(paper_cfg.algo.env_steps_per_update)
+                 + scaled(paper_cfg.algo.random_steps, scale))
 
     mechanisms = {name: list(ov) for name, ov in bench.mechanisms.items()}
     runners, missing = build_runners(shape, int(size["replay_fill"]), mechanisms, compose, total_updates,
