@@ -1,0 +1,5 @@
+- variant=rlpd_low_alpha_utd1_pretrain
+- seed=2
+- +experiment=pick_lead
+- algo.compile=True
+- logger.rollout_every=2000
