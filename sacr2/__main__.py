@@ -335,22 +335,22 @@ def _check_option(group: str, override: Override, valid: list[str], search: Sequ
 def main() -> None:
     sys.argv[1:] = hydra_argv(sys.argv[1:])
     overrides = [a for a in sys.argv[1:] if not a.startswith("-")]
+    resume = [a.split("=", 1)[1] for a in overrides if a.startswith("resume=")]
+    run_dir = resume[0] if resume and resume[0] not in ("", "null") else None
     try:
         search = search_paths(sys.argv[1:])
         # another config than conf/config.yaml: Hydra's own check of its keys. (-cd only adds a
         # folder after conf/, so conf/config.yaml stays the config.)
         other_config = any(a.startswith(("--config-name", "-cn", "--config-path", "-cp")) for a in sys.argv[1:])
-        resuming = any(a.startswith("resume=") and a not in ("resume=", "resume=null") for a in overrides)
         # a resumed run's keys are its own config's: resume_config checks them against it
-        check_overrides(overrides, search=search, plain_keys=not (other_config or resuming))
+        check_overrides(overrides, search=search, plain_keys=not (other_config or run_dir))
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
-    resume = [a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("resume=")]
-    if resume and resume[0] not in ("", "null"):
+    if run_dir:
         logging.basicConfig(level=logging.INFO, format=LOG_FORMAT)
         try:
-            resume_run(resume[0], [a for a in sys.argv[1:] if not a.startswith(("resume=", "-"))])
+            resume_run(run_dir, [a for a in overrides if not a.startswith("resume=")])
         except _user_errors() as err:
             print(f"error: {err}", file=sys.stderr)
             sys.exit(2)

@@ -17,7 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from sacr2.keys import KEYS, Key
 from sacr2.rules import NUMBER, UNIT
-from sacr2.schedule import scaled, updates_for
+from sacr2.schedule import scaled, updates_for_config
 
 
 class ConfigError(ValueError):
@@ -119,14 +119,14 @@ def _check_env_steps(cfg: DictConfig) -> None:
         return
     a = cfg.algo
     try:
-        random = scaled(a.random_steps, cfg.budget.warmup_scale)
-        updates = updates_for(env_steps, random_steps=random, k=a.env_steps_per_update, u=a.updates_per_round,
-                              num_envs=cfg.task.num_envs)
+        updates = updates_for_config(env_steps, a.random_steps, cfg.budget.warmup_scale, a.env_steps_per_update,
+                                     a.updates_per_round, cfg.task.num_envs)
     except (TypeError, ValueError):
         return   # a value of the wrong kind: the key loop names it
     if updates <= 0:
-        raise ConfigError(f"budget.env_steps={env_steps} is invalid: the {random} random env steps before the first "
-                          "update (algo.random_steps x budget.warmup_scale) spend it; expected more")
+        raise ConfigError(f"budget.env_steps={env_steps} is invalid: the {scaled(a.random_steps, cfg.budget.warmup_scale)} "
+                          "random env steps before the first update (algo.random_steps x budget.warmup_scale) spend it; "
+                          "expected more")
     if cfg.budget.updates != updates:
         raise ConfigError(f"budget.updates={cfg.budget.updates} disagrees with budget.env_steps={env_steps}, which is "
                           f"{updates} updates at this learner's pace: give one of them (budget=env_steps derives the "

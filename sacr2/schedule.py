@@ -25,6 +25,11 @@ def scaled(count: float, warmup_scale: float) -> int:
     return int(round(count * warmup_scale))
 
 
+def _random_done(random_steps: int, num_envs: int) -> int:
+    # the random phase runs whole collector steps of num_envs env steps
+    return -(-int(random_steps) // int(num_envs)) * int(num_envs)
+
+
 def updates_due(steps_before: int, n: int, k: int, u: int) -> int:
     """Updates owed after ``n`` more env steps, ``steps_before`` done: ``u`` for each multiple of ``k``
     env steps crossed, the same whatever the number of sub-envs n."""
@@ -42,7 +47,7 @@ def updates_at(env_steps: np.ndarray | float, *, random_steps: int, pretrain_upd
     the clock, so the value is off by at most the steps of the episodes still in flight.
     ``budget``: the online updates (``budget.updates``), where the run stops updating."""
     t = np.asarray(env_steps, dtype=np.int64)
-    random_done = -(-int(random_steps) // int(num_envs)) * int(num_envs)
+    random_done = _random_done(random_steps, num_envs)
     online = np.maximum(t - num_envs - random_done, 0)   # online env steps before that collector step
     paid = u * (online // k)
     if budget is not None:
@@ -56,7 +61,7 @@ def updates_for(env_steps: int, *, random_steps: int, k: int, u: int, num_envs: 
     ``u`` updates per ``k`` env steps. The same budget in env steps gives each learner the updates
     of its own pace: 261000 is the paper's 130000 at k = 2 after 1000 random steps, and 256000 at
     k = 1 after RLPD's 5000. 0 or less when the random phase alone spends the budget."""
-    random_done = -(-int(random_steps) // int(num_envs)) * int(num_envs)
+    random_done = _random_done(random_steps, num_envs)
     return int(u) * ((int(env_steps) - random_done) // int(k))
 
 
