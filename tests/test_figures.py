@@ -418,6 +418,28 @@ def test_rlpd_figure_draws_each_tasks_five_learners_only(tmp_path):
             f"RLPD (wall-time), alpha from 0.01, {where}": f"rlpd_cold{suffix}"}
 
 
+def test_tasks_figure_draws_each_tasks_four_learners_only(tmp_path):
+    """Each task's panel picks its own task's SAC+Demo*, floor, RLPD from 0.01 and lead, and none
+    of the runs one switch away: the screen's utd1 without pre-training, RLPD from 1.0, the floor
+    on RLPD, or another task's lead."""
+    learners = {"star": ["variant=sac_demo_star"], "floor": ["variant=sac_demo_star_floor"],
+                "cold": ["variant=rlpd_walltime_low_alpha"], "lead": ["variant=rlpd_low_alpha_utd1_pretrain"],
+                "utd1": ["variant=rlpd_low_alpha_utd1"], "warm": ["variant=rlpd_walltime"],
+                "cold_floor": ["variant=rlpd_low_alpha_floor"]}
+    tasks = {"reach": "reach", "grasp": "pick", "stack": "stack", "insertion": "peg"}
+    for where, task in tasks.items():
+        for name, ov in learners.items():
+            write_run(tmp_path / f"{name}_{task}", ov + [f"task={task}", "seed=0"], A, length=50)
+    variants = variants_of(tmp_path)
+    fig = paper.FIGURES["tasks"]
+    assert [p.title for p in fig.panels] == [f"Success, the {w}" for w in tasks]
+    for panel, (where, task) in zip(fig.panels, tasks.items()):
+        lead = f"the lead (RLPD from 0.01, 1 update per env step, pre-training), {where}"
+        assert {n: v.runs[0].path.name for n, v in paper.select(variants, panel)} == {
+            f"SAC+Demo*, {where}": f"star_{task}", f"SAC+Demo*, value floor, {where}": f"floor_{task}",
+            f"RLPD, alpha from 0.01, {where}": f"cold_{task}", lead: f"lead_{task}"}
+
+
 def test_default_output_is_an_ignored_folder_not_the_committed_results(abc, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert figures_main([str(abc), "--name", "sota", "--window", "4", "--reps", "50"]) == 0

@@ -208,14 +208,16 @@ def _screen_panels() -> list[Panel]:
 
 def _task_panels() -> list[Panel]:
     """Which learner on each of the four tasks (docs/tasks.md, docs/learners.md): SAC+Demo* (the
-    paper's best, the reference), RLPD with its temperature from 0.01 (variant=rlpd_walltime_low_alpha)
-    and the screen's lead, the same at 1 update per env step with 3000 pre-training updates
-    (variant=rlpd_low_alpha_utd1_pretrain). One panel per task, success against env steps; each
-    panel gets its learners table."""
+    paper's best, the reference), its value floor (the reach's fastest before the lead), RLPD with
+    its temperature from 0.01 (variant=rlpd_walltime_low_alpha) and the screen's lead, the same at
+    1 update per env step with 3000 pre-training updates (variant=rlpd_low_alpha_utd1_pretrain).
+    One panel per task, success against env steps; each panel gets its learners table."""
     rlpd = {**RLPD_WALLTIME, "algo.init_alpha": 0.01, "algo.value_floor": False, "algo.random_steps": 5000}
     panels = []
     for task, where in ((REACH, "reach"), (PICK, "grasp"), (STACK, "stack"), (PEG, "insertion")):
-        members = (Member(f"SAC+Demo*, {where}", {**SAC_DEMO_STAR, **PAPER_DEMOS, **task, "algo.value_floor": False}),
+        star = {**SAC_DEMO_STAR, **PAPER_DEMOS, **task}
+        members = (Member(f"SAC+Demo*, {where}", {**star, "algo.value_floor": False}),
+                   Member(f"SAC+Demo*, value floor, {where}", {**star, "algo.value_floor": True}),
                    Member(f"RLPD, alpha from 0.01, {where}", {**rlpd, **task, "algo.updates_per_round": 16,
                                                               "algo.pretrain_updates": 0}),
                    Member(f"the lead (RLPD from 0.01, 1 update per env step, pre-training), {where}",
