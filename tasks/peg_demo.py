@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from sacr2.planning.naming import settings_suffix
+from sacr2.planning.naming import script_settings, settings_suffix
 from sacr2.planning.plan import Plan, PlanFailure
 from sacr2.planning.planner import MotionPlanner, PlannerConfig
 from sacr2.planning.robot_model import load_robot_model
@@ -62,11 +62,7 @@ class InsertConfig:
 
 def insert_config(task: Mapping[str, Any]) -> InsertConfig:
     """InsertConfig from task.insert (unknown keys are a user error)."""
-    opts = dict(task.get("insert") or {})
-    unknown = sorted(set(opts) - set(InsertConfig.__dataclass_fields__))
-    if unknown:
-        raise ValueError(f"unknown task.insert keys {unknown}; known: {sorted(InsertConfig.__dataclass_fields__)}")
-    return InsertConfig(**opts)
+    return script_settings(InsertConfig, task, "insert")
 
 
 def demo_params(task: Mapping) -> dict[str, Any]:

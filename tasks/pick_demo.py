@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from sacr2.planning.naming import settings_suffix
+from sacr2.planning.naming import script_settings, settings_suffix
 from sacr2.planning.plan import Plan
 from sacr2.planning.planner import MotionPlanner, PlannerConfig
 from sacr2.planning.robot_model import load_robot_model
@@ -62,11 +62,7 @@ class GraspConfig:
 
 def grasp_config(task: Mapping[str, Any]) -> GraspConfig:
     """GraspConfig from task.grasp (unknown keys are a user error)."""
-    opts = dict(task.get("grasp") or {})
-    unknown = sorted(set(opts) - set(GraspConfig.__dataclass_fields__))
-    if unknown:
-        raise ValueError(f"unknown task.grasp keys {unknown}; known: {sorted(GraspConfig.__dataclass_fields__)}")
-    return GraspConfig(**opts)
+    return script_settings(GraspConfig, task, "grasp")
 
 
 def demo_params(task: Mapping) -> dict[str, Any]:

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from sacr2.planning.naming import settings_suffix
+from sacr2.planning.naming import script_settings, settings_suffix
 from sacr2.planning.plan import Plan
 from sacr2.planning.planner import MotionPlanner, PlannerConfig
 from sacr2.planning.robot_model import load_robot_model
@@ -64,11 +64,7 @@ class StackGraspConfig:
 
 def grasp_config(task: Mapping[str, Any]) -> StackGraspConfig:
     """StackGraspConfig from task.grasp (unknown keys are a user error)."""
-    opts = dict(task.get("grasp") or {})
-    unknown = sorted(set(opts) - set(StackGraspConfig.__dataclass_fields__))
-    if unknown:
-        raise ValueError(f"unknown task.grasp keys {unknown}; known: {sorted(StackGraspConfig.__dataclass_fields__)}")
-    return StackGraspConfig(**opts)
+    return script_settings(StackGraspConfig, task, "grasp")
 
 
 def demo_params(task: Mapping) -> dict[str, Any]:
