@@ -140,3 +140,40 @@ def test_learners_table_and_eval_curve_read_the_evaluations(tmp_path):
     assert curve.grid.tolist() == [0, 5000, 10000, 15000, 20000, 25000, 30000]
     # each evaluation's rate holds until the next; the mean over the two seeds
     assert curve.mean.tolist() == pytest.approx([0, 0, 0.35, 0.35, 0.86, 0.86, 0.93])
+
+
+def test_maniskill_figure_sets_each_setting_apart_and_draws_the_evaluations(tmp_path):
+    """--figure pick_rlpd_ms: each of its learners is one switch from the reference (the wall-time
+    config in ManiSkill's setting), the paper's-setting runs never pass for ManiSkill's, the held
+    demos never for the planned ones, and the eval panel's curve is the runs' own eval.csv."""
+    from sacr2.figures import paper
+    from sacr2.figures.runs import group_runs, load_runs
+    from test_figures import write_run
+
+    ms = ["+experiment=pick_rlpd_ms"]
+    runs = {"ms": ms + ["variant=rlpd_walltime"], "ms_cold": ms + ["variant=rlpd_walltime_low_alpha"],
+            "ms_10q": ms + ["variant=rlpd_walltime_ms"],
+            "ms_hold": ["+experiment=pick_rlpd_ms_hold", "variant=rlpd_walltime_low_alpha"],
+            "paper": ["variant=rlpd_walltime", "task=pick"],
+            "paper_cold": ["variant=rlpd_walltime_low_alpha", "task=pick"],
+            # one switch away from a member: the lead, and the floor, in ManiSkill's setting
+            "ms_lead": ms + ["variant=rlpd_low_alpha_utd1_pretrain"], "ms_floor": ms + ["variant=rlpd_walltime_floor"]}
+    evals = [(10000, 0.4), (20000, 0.9)]
+    for name, ov in runs.items():
+        folder = write_run(tmp_path / name, ov + ["seed=0"], [0] * 100 + [1] * 300, length=50)
+        if name.startswith("ms"):
+            _with_evals(folder, evals)
+    variants = group_runs(load_runs([tmp_path]))
+    train, evaluation = paper.FIGURES["pick_rlpd_ms"].panels
+    assert [v.runs[0].path.name for _, v in paper.select(variants, train)] == [
+        "ms", "ms_cold", "ms_10q", "ms_hold", "paper", "paper_cold"]
+    assert evaluation.kind == "eval"
+    assert [v.runs[0].path.name for _, v in paper.select(variants, evaluation)] == ["ms", "ms_cold", "ms_10q", "ms_hold"]
+
+    res = paper.make_figure(variants, "pick_rlpd_ms", tmp_path / "out", reps=50, note=lambda m: None)
+    assert res.files["png"].read_bytes()[:4] == b"\x89PNG"
+    # the learners table's eval columns: every ManiSkill-setting run at 90% by its 20k evaluation
+    table = res.markdown.split("### Training success, the grasp")[1]
+    row = next(line for line in table.splitlines() if line.startswith("| RLPD (wall-time), ManiSkill's setting |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[-2:] == ["20,000 (1/1)", "0.90"]

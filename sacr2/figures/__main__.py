@@ -33,12 +33,13 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap.add_argument("--paper", action="store_true",
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
+    from .paper import FIGURES
+
     ap.add_argument("--figure", action="append", default=None, metavar="NAME",
-                    help="only this figure (repeatable; implies --paper): one of ablation, sota, nodemo, "
-                         "ablation_star, or horizon and ablation_fast (the SACR2 horizon study, docs/horizon.md), "
-                         "pretrain_ceiling (docs/results.md, fig. 2), pick (+experiment=pick, the pick task), or rlpd "
-                         "(which learner to use with demos, on both tasks, with a learners table per task). "
-                         "Each writes NAME.png and NAME_summary/_aggregate")
+                    help="only this figure (repeatable; implies --paper): the paper's ablation, sota, nodemo "
+                         "and ablation_star, or one of the studies' figures: "
+                         f"{', '.join(n for n in FIGURES if n not in ('ablation', 'sota', 'nodemo', 'ablation_star'))} "
+                         "(each named in docs/reproducing.md). Each writes NAME.png and NAME_summary/_aggregate")
     ap.add_argument("--eval", action="store_true",
                     help="draw the evaluations' success_once (eval.csv, runs made with eval.every) instead of "
                          "the rolling training success")
@@ -53,8 +54,6 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     if not 0 < args.threshold <= 1:
         ap.error("--threshold must be in (0, 1]")
     if args.figure:
-        from .paper import FIGURES
-
         unknown = [f for f in args.figure if f not in FIGURES]
         if unknown:
             ap.error(f"--figure {unknown[0]!r} is not a figure; one of: {', '.join(FIGURES)}")

@@ -19,7 +19,7 @@ from typing import Sequence
 
 import pandas as pd
 
-from .curves import plot_panels, variant_curve, variant_updates_curve
+from .curves import plot_panels, variant_curve, variant_eval_curve, variant_updates_curve
 from .learners import learners_markdown, learners_table, plot_cost
 from .lengths import variant_length_curve
 from .runs import FiguresError, Run, Variant, group_runs, label_variants, load_runs, matches
@@ -34,6 +34,10 @@ def _demos(v) -> bool:
 
 def _positive(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
+
+
+def _unset_or_false(v) -> bool:
+    return v is None or v is False
 
 
 # The paper's task, the reach (tasks/reach.py); the pick (task=pick) has a figure of its own.
@@ -88,7 +92,8 @@ class Panel:
     title: str
     members: tuple[Member, ...]
     # "success" against env steps; "length": the median length of the successes (.lengths);
-    # "updates": success against gradient updates (sacr2.schedule)
+    # "updates": success against gradient updates (sacr2.schedule); "eval": the evaluations'
+    # success_once against env steps (eval.csv), as ManiSkill draws its curves
     kind: str = "success"
     # a member's name: the panel then gets a learners table (.learners), each member against this one
     reference: str | None = None
@@ -226,6 +231,26 @@ def _task_panels() -> list[Panel]:
     return panels
 
 
+def _maniskill_panels() -> list[Panel]:
+    """RLPD on the grasp in the paper's setting and in ManiSkill's (+experiment=pick_rlpd_ms and
+    pick_rlpd_ms_hold beside pick_rlpd and its alpha-from-0.01 runs; docs/learners.md, ManiSkill's
+    setting): one switch at a time from the reference, the wall-time config as written in ManiSkill's
+    setting. Training success for all; the evaluations' success_once for the runs that logged them."""
+    rlpd = {**RLPD_WALLTIME, **PICK, "algo.value_floor": False, "algo.pretrain_updates": 0}
+    ms = {**rlpd, "task.end_on_success": False, "demo.hold": _unset_or_false}
+    cold = {"algo.init_alpha": 0.01}
+    members = (Member("RLPD (wall-time), ManiSkill's setting", {**ms, "algo.init_alpha": 1.0}),
+               Member("RLPD (wall-time), alpha from 0.01, ManiSkill's setting", {**ms, **cold}),
+               Member("RLPD (wall-time), 10 critics (train_ms3.py's), ManiSkill's setting",
+                      {**ms, "algo.init_alpha": 1.0, "algo.critics": 10, "algo.target_subset": 2}),
+               Member("RLPD (wall-time), alpha from 0.01, held demos, ManiSkill's setting",
+                      {**ms, **cold, "demo.hold": True}),
+               Member("RLPD (wall-time), the paper's setting", {**rlpd, "algo.init_alpha": 1.0}),
+               Member("RLPD (wall-time), alpha from 0.01, the paper's setting", {**rlpd, **cold}))
+    return [Panel("Training success, the grasp", members, reference=members[0].name),
+            Panel("Evaluation, the grasp", members[:4], "eval")]
+
+
 def _pick_members() -> tuple[Member, ...]:
     """conf/experiment/pick.yaml's variants (SACR2's b = 1, as the horizon study concludes);
     SACR2* at b = 0.5, below that neutral bonus: the test of why b = 1 keeps the demos' pace;
@@ -292,6 +317,10 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     # Not a paper figure: which learner on each task (docs/tasks.md; README, which learner).
     PaperFigure("tasks", "Which learner on each task: SAC+Demo*, RLPD from alpha 0.01 and the lead",
                 tuple(_task_panels())),
+    # Not a paper figure: RLPD in ManiSkill's own setting against the paper's (+experiment=pick_rlpd_ms;
+    # docs/learners.md, ManiSkill's setting).
+    PaperFigure("pick_rlpd_ms", "RLPD on the grasp in ManiSkill's setting (episodes run on, deterministic "
+                "evaluation) and in the paper's", tuple(_maniskill_panels())),
     PaperFigure("pick", "SAC, SAC+Demo(*) and SACR2(*) on ManiSkill's PickCube-v1 (README, the pick task)",
                 tuple(_with_lengths([Panel("Pick", _pick_members())], "PickCube-v1"))),
 ]}
@@ -385,6 +414,8 @@ def make_figure(variants: Sequence[Variant] | Sequence[Run], figure: str | Paper
             return variant_length_curve(v, label=name)
         if kind == "updates":
             return variant_updates_curve(v, window, points, label=name)
+        if kind == "eval":
+            return variant_eval_curve(v, points, label=name)
         return variant_curve(v, window, points, label=name)
 
     curves = [(p.title, [curve(p.kind, name, v) for name, v in members]) for p, (_, members) in zip(fig.panels, panels)]
