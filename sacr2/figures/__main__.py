@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .curves import plot_panels, variant_curve, variant_eval_curve
+from .paper import FIGURES
 from .runs import FiguresError, common_overrides, group_runs, load_runs
 from .summary import write_tables
 
@@ -33,8 +34,6 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     ap.add_argument("--paper", action="store_true",
                     help="write the paper's figures (ablation, sota, nodemo, ablation_star) that the runs allow, "
                          "instead of one figure of all variants")
-    from .paper import FIGURES
-
     ap.add_argument("--figure", action="append", default=None, metavar="NAME",
                     help="only this figure (repeatable; implies --paper): the paper's ablation, sota, nodemo "
                          "and ablation_star, or one of the studies' figures: "

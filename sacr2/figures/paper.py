@@ -236,7 +236,8 @@ def _maniskill_panels() -> list[Panel]:
     pick_rlpd_ms_hold beside pick_rlpd and its alpha-from-0.01 runs; docs/learners.md, ManiSkill's
     setting): one switch at a time from the reference, the wall-time config as written in ManiSkill's
     setting. Training success for all; the evaluations' success_once for the runs that logged them."""
-    rlpd = {**RLPD_WALLTIME, **PICK, "algo.value_floor": False, "algo.pretrain_updates": 0}
+    rlpd = {**RLPD_WALLTIME, **PICK, "algo.value_floor": False, "algo.pretrain_updates": 0,
+            "algo.random_steps": 5000}
     ms = {**rlpd, "task.end_on_success": False, "demo.hold": _unset_or_false}
     cold = {"algo.init_alpha": 0.01}
     members = (Member("RLPD (wall-time), ManiSkill's setting", {**ms, "algo.init_alpha": 1.0}),
@@ -315,7 +316,8 @@ FIGURES: dict[str, PaperFigure] = {f.name: f for f in [
     PaperFigure("screen", "The lead-learner screen on the grasp: RLPD from alpha 0.01, one change at a time",
                 tuple(_screen_panels())),
     # Not a paper figure: which learner on each task (docs/tasks.md; README, which learner).
-    PaperFigure("tasks", "Which learner on each task: SAC+Demo*, RLPD from alpha 0.01 and the lead",
+    PaperFigure("tasks", "Which learner on each task: SAC+Demo*, its value floor, RLPD from alpha 0.01 "
+                "and the lead",
                 tuple(_task_panels())),
     # Not a paper figure: RLPD in ManiSkill's own setting against the paper's (+experiment=pick_rlpd_ms;
     # docs/learners.md, ManiSkill's setting).
