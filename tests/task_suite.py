@@ -22,6 +22,19 @@ def compose_task(name: str, *overrides: str):
         return compose("config", overrides=[f"task={name}", "demo=planner", "algo=sac_demo", *overrides])
 
 
+def planned_demos(tmp_path_factory, name: str, count: int) -> Path:
+    """``count`` demos of task ``name`` planned into a fresh file; each a success within the task's
+    time limit."""
+    from sacr2.demos.generate import generate_demos
+
+    cfg = compose_task(name, f"demo.count={count}")
+    path = tmp_path_factory.mktemp(name) / f"{name}.h5"
+    stats = generate_demos(cfg.demo, cfg.task, path)
+    assert stats.successes == count, stats.summary()
+    assert max(stats.lengths) <= cfg.task.max_episode_steps
+    return path
+
+
 def check_registered_values(task, horizon: int, robot: str) -> None:
     """The task config holds ManiSkill's registration, and the env it builds keeps it."""
     from mani_skill.utils.registration import REGISTERED_ENVS

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sacr2.demos.generate import generate_demos
-from task_suite import at_least, check_registered_values, compose_task, replayed
+from task_suite import at_least, check_registered_values, compose_task, planned_demos, replayed
 from tasks.peg_demo import hole_walls
 
 N_DEMOS = 2
@@ -14,12 +13,7 @@ N_DEMOS = 2
 
 @pytest.fixture(scope="module")
 def demo_file(tmp_path_factory):
-    cfg = compose_task("peg", f"demo.count={N_DEMOS}")
-    path = tmp_path_factory.mktemp("peg") / "peg.h5"
-    stats = generate_demos(cfg.demo, cfg.task, path)
-    assert stats.successes == N_DEMOS, stats.summary()
-    assert max(stats.lengths) <= cfg.task.max_episode_steps
-    return path
+    return planned_demos(tmp_path_factory, "peg", N_DEMOS)
 
 
 def test_peg_config_states_maniskills_registration():

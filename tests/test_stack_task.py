@@ -8,8 +8,7 @@ import pytest
 
 import sacr2.demos.request as request_module
 from sacr2.demos import DemoFileError, obtain_demos
-from sacr2.demos.generate import generate_demos
-from task_suite import at_least, check_registered_values, compose_task, replayed
+from task_suite import at_least, check_registered_values, compose_task, planned_demos, replayed
 from tasks.stack_demo import StackScript
 
 N_DEMOS = 3
@@ -17,12 +16,7 @@ N_DEMOS = 3
 
 @pytest.fixture(scope="module")
 def demo_file(tmp_path_factory):
-    cfg = compose_task("stack", f"demo.count={N_DEMOS}")
-    path = tmp_path_factory.mktemp("stack") / "stack.h5"
-    stats = generate_demos(cfg.demo, cfg.task, path)
-    assert stats.successes == N_DEMOS, stats.summary()
-    assert max(stats.lengths) <= cfg.task.max_episode_steps
-    return path
+    return planned_demos(tmp_path_factory, "stack", N_DEMOS)
 
 
 def test_stack_config_states_maniskills_registration():
