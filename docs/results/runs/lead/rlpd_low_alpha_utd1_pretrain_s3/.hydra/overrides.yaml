@@ -1,0 +1,3 @@
+- variant=rlpd_low_alpha_utd1_pretrain
+- seed=3
+- +experiment=lead
