@@ -1,0 +1,3 @@
+- variant=rlpd_walltime
+- seed=2
+- +experiment=pick_rlpd_ms
