@@ -1,0 +1,3 @@
+- variant=rlpd_walltime_low_alpha
+- seed=3
+- +experiment=pick_rlpd_ms_hold
