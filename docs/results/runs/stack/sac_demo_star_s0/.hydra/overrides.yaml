@@ -1,0 +1,4 @@
+- variant=sac_demo_star
+- seed=0
+- +experiment=stack_pilot
+- logger.progress=False
