@@ -166,8 +166,9 @@ def test_the_held_demo_runs_are_maniskills_setting_with_only_the_demos_held():
     assert held.hydra.sweep.dir != ref.hydra.sweep.dir  # its runs never share a folder with the reference's
 
 
-def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_500k_env_steps_with_evaluation():
-    for name, task in (("stack_pilot", "StackCube-v1"), ("peg_pilot", "PegInsertionSide-v1")):
+def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_its_budget_with_evaluation():
+    # the insertion's pilot stops at the grasp's 261k: its 500k would outlast a machine (its config)
+    for name, task, rlpd_end in (("stack_pilot", "StackCube-v1", 500000), ("peg_pilot", "PegInsertionSide-v1", 261000)):
         for variant in ("sac_demo_star", "rlpd_walltime_low_alpha"):
             run = _compose(f"+experiment={name}", f"variant={variant}")
             ref = _compose("+experiment=pick", f"variant={variant}") if variant == "sac_demo_star" else \
@@ -176,7 +177,7 @@ def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_500k_env
             assert (run.eval.every, run.eval.episodes) == (10000, 50)
             assert _algo_but(run) == _algo_but(ref)  # the learner as the grasp's study runs it
             end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
-            assert end == (500000 if variant != "sac_demo_star" else 496000)
+            assert end == (rlpd_end if variant != "sac_demo_star" else rlpd_end - 4000)  # its 1000 random steps
 
 
 def run_variant(name: str) -> str:
