@@ -1,0 +1,4 @@
+- variant=rlpd_walltime_low_alpha
+- seed=0
+- +experiment=stack_pilot
+- logger.progress=False
