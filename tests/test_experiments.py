@@ -5,6 +5,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
+import sacr2.schedule  # noqa: F401  (registers sacr2.updates_for, which budget=env_steps reads)
+
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
 
@@ -32,11 +34,12 @@ SCREENS = {"screen"}  # the lead-learner screen: seeds 0 and 1 of each change (d
 LEADS = {"lead", "pick_lead"}  # the screen's lead learner at 4 seeds on the reach and the grasp
 CHECKS = {"portable"}  # numerics=portable across CPU kinds (docs/numerics.md)
 PILOTS = {"stack_pilot", "peg_pilot"}  # seed 0 of each learner on a new task, to set its budget (docs/tasks.md)
+TASK_STUDIES = {"stack"}  # the learners at 4 seeds on a new task, at the budget its pilot set (docs/tasks.md)
 
 
 def test_the_four_paper_figures_the_horizon_study_and_the_second_task_have_an_experiment():
     assert set(EXPERIMENTS) == (PAPER | HORIZON_STUDY | SECOND_TASK | INTERVENTIONS | LEARNERS | SCREENS | LEADS
-                                | CHECKS | PILOTS)
+                                | CHECKS | PILOTS | TASK_STUDIES)
 
 
 def test_portable_is_sota_b1s_first_20k_env_steps_in_portable_mode():
@@ -178,6 +181,20 @@ def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_its_budg
             assert _algo_but(run) == _algo_but(ref)  # the learner as the grasp's study runs it
             end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
             assert end == (rlpd_end if variant != "sac_demo_star" else rlpd_end - 4000)  # its 1000 random steps
+
+
+def test_the_stacks_study_runs_rlpd_and_the_lead_to_261k_and_reuses_the_pilots_seeds_where_its_budget_changes_nothing():
+    for variant in ("rlpd_walltime_low_alpha", "rlpd_low_alpha_utd1_pretrain"):
+        run = _compose("+experiment=stack", f"variant={variant}")
+        assert run.task.id == "StackCube-v1" and (run.eval.every, run.eval.episodes) == (10000, 50)
+        end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
+        assert end == 261000
+    study = _compose("+experiment=stack", "variant=rlpd_walltime_low_alpha")
+    pilot = _compose("+experiment=stack_pilot", "variant=rlpd_walltime_low_alpha")
+    # the pilot's seed 0 stands as the study's only because no schedule reads RLPD's budget (PER's beta would)
+    assert _algo_but(study) == _algo_but(pilot) and study.buffer.per.enabled is False
+    assert (study.task, study.demo, study.buffer) == (pilot.task, pilot.demo, pilot.buffer)
+    assert _compose("+experiment=stack_pilot", "variant=sac_demo_star").buffer.per.enabled is True
 
 
 def run_variant(name: str) -> str:
