@@ -1,0 +1,5 @@
+- variant=sac_demo_star
+- seed=0
+- +experiment=peg_pilot
+- budget.updates=128000
+- logger.progress=False
