@@ -24,6 +24,11 @@ def _algo_but(cfg, *keys):
     return OmegaConf.to_container(algo)
 
 
+def _end(run):
+    """The env step a run's budget ends at: its random steps, then its updates at their pace."""
+    return run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
+
+
 PAPER = {"ablation", "sota", "no_demos", "ablation_star"}
 HORIZON_STUDY = {"sota_fast", "sota_b1", "horizon_control", "no_demos_fast", "ablation_fast",  # docs/horizon.md
                  "value_floor", "value_floor_fast"}
@@ -151,7 +156,7 @@ def test_the_lead_is_the_screens_combination_at_the_papers_env_steps_with_evalua
         run = _compose(f"+experiment={name}", f"variant={run_variant(name)}")
         assert run.task.id == task and (run.eval.every, run.eval.episodes) == (10000, 50)
         # 5000 random steps, then 1 update per env step to the paper's 261k
-        assert run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round == 261000
+        assert _end(run) == 261000
         assert _algo_but(run) == _algo_but(screen)
     # the combination: the base at 1 update per env step, with 3000 pre-training updates
     assert (screen.algo.updates_per_round, screen.algo.pretrain_updates) == (32, 3000)
@@ -179,16 +184,14 @@ def test_each_pilot_runs_sac_demo_star_and_rlpd_from_001_on_its_task_to_its_budg
             assert run.task.id == task and run.demo.source == "planner" and run.demo.count == 1000
             assert (run.eval.every, run.eval.episodes) == (10000, 50)
             assert _algo_but(run) == _algo_but(ref)  # the learner as the grasp's study runs it
-            end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
-            assert end == (rlpd_end if variant != "sac_demo_star" else rlpd_end - 4000)  # its 1000 random steps
+            assert _end(run) == (rlpd_end if variant != "sac_demo_star" else rlpd_end - 4000)  # its 1000 random steps
 
 
 def test_the_stacks_study_runs_rlpd_and_the_lead_to_261k_and_reuses_the_pilots_seeds_where_its_budget_changes_nothing():
     for variant in ("rlpd_walltime_low_alpha", "rlpd_low_alpha_utd1_pretrain"):
         run = _compose("+experiment=stack", f"variant={variant}")
         assert run.task.id == "StackCube-v1" and (run.eval.every, run.eval.episodes) == (10000, 50)
-        end = run.algo.random_steps + run.budget.updates * run.algo.env_steps_per_update // run.algo.updates_per_round
-        assert end == 261000
+        assert _end(run) == 261000
     study = _compose("+experiment=stack", "variant=rlpd_walltime_low_alpha")
     pilot = _compose("+experiment=stack_pilot", "variant=rlpd_walltime_low_alpha")
     # the pilot's seed 0 stands as the study's only because no schedule reads RLPD's budget (PER's beta would)
